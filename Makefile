@@ -1,0 +1,90 @@
+# vdtest — build, test, bench, demo.
+#   make            build/vdtest
+#   make check      unit + physics validation + CLI tests
+#   make asan       the same under AddressSanitizer + UBSan (build/asan/)
+#   make bench      real-time factor of the full model (see README)
+#   make demo       run the embedded default scenario
+#   CC=clang make   any C17 compiler; OPT=-O0 for a debug build
+
+CC      ?= cc
+OPT     ?= -O2
+BUILD   ?= build
+SAN     ?=
+CSTD     = -std=c17
+WARN     = -Wall -Wextra -pedantic -Wmissing-prototypes -Wstrict-prototypes -Werror
+# -ffp-contract=off: no fused multiply-add, so gcc and clang, -O0 and -O2
+# give the same floating-point results (reproducible golden traces).
+FPFLAGS  = -ffp-contract=off -fno-math-errno
+CFLAGS  ?=
+ALLCFLAGS = $(CSTD) $(OPT) $(WARN) $(FPFLAGS) $(SAN) -g $(CFLAGS)
+CPPFLAGS = -Iinclude -I$(BUILD)/gen -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
+LDLIBS   = -lyaml -lz -lm
+GIT_HASH := $(shell git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
+
+SRC      := $(sort $(wildcard src/*.c src/*/*.c))
+SRC      := $(filter-out src/main.c src/tools/%,$(SRC))
+OBJ      := $(SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/obj/gen/embedded.o
+TEST_SRC := tests/test_main.c $(sort $(wildcard tests/unit/*.c tests/validation/*.c))
+TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
+EMBED    := $(sort $(wildcard scenarios/*.yaml vehicles/*.yaml))
+DEMO     := scenarios/braking-100-0-abs.yaml
+
+.PHONY: all check unit cli asan bench demo clean deps format
+
+all: $(BUILD)/vdtest
+
+$(BUILD)/vdtest: $(OBJ) $(BUILD)/obj/src/main.o
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/vdtest-tests: $(OBJ) $(TEST_OBJ)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/obj/%.o: %.c $(wildcard include/vdtest/*.h) tests/test.h Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c -o $@ $<
+
+# version.c records the compiler flags and commit in every summary.
+$(BUILD)/obj/src/version.o: src/version.c include/vdtest/version.h Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -DVD_BUILD_FLAGS='"$(ALLCFLAGS)"' \
+	    -DVD_GIT_HASH='"$(GIT_HASH)"' -c -o $@ $<
+
+$(BUILD)/embed: src/tools/embed.c
+	@mkdir -p $(dir $@)
+	$(CC) -std=c17 -O1 -o $@ $<
+
+$(BUILD)/gen/embedded.c: $(BUILD)/embed $(EMBED)
+	@mkdir -p $(dir $@)
+	$(BUILD)/embed $@ $(DEMO) $(EMBED)
+
+$(BUILD)/obj/gen/embedded.o: $(BUILD)/gen/embedded.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c -o $@ $<
+
+# Every test: unit + physics validation (C), then the CLI (bats).
+check: unit cli
+
+unit: $(BUILD)/vdtest-tests
+	VDTEST_SRCDIR=$(CURDIR) $(BUILD)/vdtest-tests $(T)
+
+cli: $(BUILD)/vdtest
+	VDTEST=$(CURDIR)/$(BUILD)/vdtest bats tests/cli
+
+asan:
+	$(MAKE) BUILD=build/asan OPT=-O1 \
+	    SAN='-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer' check
+
+bench: $(BUILD)/vdtest
+	$(BUILD)/vdtest bench
+
+demo: $(BUILD)/vdtest
+	$(BUILD)/vdtest run
+
+deps:
+	sh .ci/deps
+
+format:
+	clang-format -i $(wildcard src/*.c src/*/*.c include/vdtest/*.h tests/*.c tests/*/*.c tests/*.h)
+
+clean:
+	rm -rf build out

@@ -1,0 +1,67 @@
+/* vdtest — output: trace writer (CSV / gzip CSV), summary JSON, hashing.
+ *
+ * Files are written under a temporary name ("PATH.tmp.PID") and renamed
+ * onto PATH only by a successful commit, after fsync: a crash or an error
+ * never leaves a half file that looks whole. */
+#ifndef VDTEST_IO_H
+#define VDTEST_IO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "vdtest/scenario.h"
+#include "vdtest/status.h"
+
+/* Format v with 7 significant digits in the shortest form ("0", "-12.5",
+ * "1.234567e-07"), C locale, deterministic, no printf. Returns the length
+ * written (no NUL added); buf needs 24 bytes. NaN -> "nan", Inf -> "inf". */
+int vd_fmt_double(char *buf, double v);
+
+typedef struct vd_trace vd_trace;
+
+/* Open a trace. Line 1: signal names, line 2: units, then one row per call
+ * of vd_trace_row. All allocation happens here. */
+vd_status vd_trace_open(vd_trace **t, const char *path, vd_format fmt, int ncols,
+                        const char *const *names, const char *const *units,
+                        vd_error *err);
+/* Append one row of ncols values. Buffered; no allocation. */
+vd_status vd_trace_row(vd_trace *t, const double *vals, vd_error *err);
+/* Flush, close (checking gzclose), fsync, rename onto the final path, free. */
+vd_status vd_trace_commit(vd_trace *t, vd_error *err);
+/* Close, remove the temporary file, free. Safe on NULL. */
+void vd_trace_abort(vd_trace *t);
+
+/* Minimal JSON emitter into a growing buffer (used for summary.json). */
+typedef struct vd_json {
+    char *buf;
+    size_t len, cap;
+    int depth;
+    int need_comma[32];
+    int failed; /* allocation failed */
+} vd_json;
+
+void vd_json_init(vd_json *j);
+void vd_json_free(vd_json *j);
+void vd_json_begin_object(vd_json *j, const char *key); /* key NULL at top / in arrays */
+void vd_json_end_object(vd_json *j);
+void vd_json_begin_array(vd_json *j, const char *key);
+void vd_json_end_array(vd_json *j);
+void vd_json_string(vd_json *j, const char *key, const char *value);
+void vd_json_number(vd_json *j, const char *key, double value); /* %.17g; non-finite -> null */
+void vd_json_int(vd_json *j, const char *key, long long value);
+void vd_json_bool(vd_json *j, const char *key, int value);
+void vd_json_null(vd_json *j, const char *key);
+
+/* Write data to path atomically (tmp + fsync + rename). */
+vd_status vd_write_file_atomic(const char *path, const void *data, size_t n, vd_error *err);
+
+/* SHA-256 of a file as 64 lowercase hex chars + NUL. */
+vd_status vd_sha256_file(const char *path, char out[65], vd_error *err);
+void vd_sha256(const void *data, size_t n, uint8_t out[32]);
+/* SHA-256 of a buffer as 64 lowercase hex chars + NUL (embedded files). */
+void vd_sha256_hex(const void *data, size_t n, char out[65]);
+
+/* mkdir -p. */
+vd_status vd_mkdir_p(const char *dir, vd_error *err);
+
+#endif

@@ -1,0 +1,141 @@
+/* vdtest — the full-car model: state, inputs, outputs and the step.
+ *
+ * Generalised coordinates: chassis position X,Y,Z (inertial, of the sprung
+ * mass CG) and ZYX Euler angles (yaw psi, pitch theta, roll phi); carrier
+ * travel zeta_i (along the suspension's motion direction, + = bump);
+ * generalised velocities: body-frame u,v,w,p,q,r, carrier rates, wheel
+ * spins. Wheel order FL, FR, RL, RR. */
+#ifndef VDTEST_MODEL_H
+#define VDTEST_MODEL_H
+
+#include "vdtest/road.h"
+#include "vdtest/status.h"
+#include "vdtest/vehicle.h"
+
+/* Test configuration switches (all 0 in normal runs). */
+typedef struct vd_model_switches {
+    int no_tire_forces; /* tangential tire forces off (vertical stays) */
+    int no_damping;     /* suspension dampers and tire radial damping off */
+} vd_model_switches;
+
+typedef struct vd_wheel_state {
+    double zeta;     /* carrier travel, + bump [m] */
+    double zeta_dot; /* [m/s] */
+    double omega;    /* spin, + forward rolling [rad/s] */
+    double xe, ye;   /* tire deflection, longitudinal/lateral [m] */
+    double p_brake;  /* wheel brake pressure [Pa] */
+    double abs_int;  /* ABS integrator state [slip s] */
+    int abs_active;  /* ABS modulating this wheel */
+} vd_wheel_state;
+
+typedef struct vd_vehicle_state {
+    double t;         /* [s] */
+    double pos[3];    /* sprung CG, inertial [m] */
+    double ang[3];    /* roll phi, pitch theta, yaw psi [rad] */
+    double vel[3];    /* sprung-CG velocity, body axes u,v,w [m/s] */
+    double rate[3];   /* body angular velocity p,q,r [rad/s] */
+    vd_wheel_state w[VD_NWHEEL];
+    double engine_speed;  /* [rad/s] */
+    int gear;             /* 1..n (0 = neutral) */
+    double shift_timer;   /* time since the last shift [s] */
+    double rack_angle;    /* mean road-wheel angle state [rad] */
+} vd_vehicle_state;
+
+typedef struct vd_vehicle_inputs {
+    double stw_angle;   /* steering-wheel angle, + left [rad] */
+    double throttle;    /* [0,1] */
+    double brake_pedal; /* [0,1] */
+    int abs_enabled;
+    int neutral;        /* gearbox in neutral (parked car, tests) */
+    double f_ext[3];    /* external force at the CG, body axes [N] */
+    double m_ext[3];    /* external moment, body axes [N m] */
+} vd_vehicle_inputs;
+
+/* Per-step outputs (derived, for traces, monitors and tests). */
+typedef struct vd_wheel_out {
+    double fx, fy, fz;    /* tire forces in the wheel/contact frame [N] */
+    double mz;            /* aligning torque [N m] */
+    double slip;          /* longitudinal slip sx (+ drive, - brake) [-] */
+    double vx, vy;        /* contact-point velocity in the contact frame [m/s] */
+    double steer;         /* road-wheel angle [rad] */
+    double brake_torque;  /* applied [N m] */
+    double drive_torque;  /* [N m] */
+    double contact[3];    /* contact point, inertial [m] */
+    double mu;            /* road friction at the contact [-] */
+    int locked;           /* wheel held by the brake this step */
+} vd_wheel_out;
+
+typedef struct vd_vehicle_out {
+    vd_wheel_out w[VD_NWHEEL];
+    double acc_body[3];   /* acceleration of the total-vehicle CG, body axes [m/s^2] */
+    double speed;         /* |horizontal velocity| of the sprung CG [m/s] */
+    double sideslip;      /* atan2(v, u) [rad] */
+    double engine_torque; /* [N m] */
+    double turbine_speed; /* [rad/s] */
+    double stw_torque;    /* steering-wheel torque the driver holds [N m] */
+    double total_fz;      /* sum of wheel loads [N] */
+} vd_vehicle_out;
+
+/* Derived, constant per run (computed once from the parameters). */
+typedef struct vd_model_geom {
+    double ms;                    /* sprung mass [kg] */
+    double mu_[VD_NWHEEL];        /* unsprung mass per wheel [kg] */
+    double hs;                    /* sprung CG height at rest [m] */
+    double r_wheel[VD_NWHEEL][3]; /* wheel centre at rest, body frame rel. sprung CG [m] */
+    double e_dir[VD_NWHEEL][3];   /* carrier motion direction per unit travel, body [-] */
+    double fz_static[VD_NWHEEL];  /* static wheel loads [N] */
+    double spring_preload[VD_NWHEEL]; /* spring force at zeta = 0 [N] */
+    double r_static[VD_NWHEEL];   /* static loaded radius [m] */
+    double brake_gain[VD_NWHEEL]; /* torque per pressure [N m/Pa] */
+    double iw[VD_NWHEEL];         /* spin inertia [kg m^2] */
+    double drive_share[VD_NWHEEL];/* fraction of driveshaft torque per wheel [-] */
+    double m66_const[6][6];       /* chassis part of the mass matrix at zeta = 0 */
+} vd_model_geom;
+
+/* Factorised reduced mass matrix, refreshed when a carrier has moved by
+ * more than VD_MASS_REFRESH_TRAVEL since the last factorisation: the
+ * carriers' share of the chassis inertia changes by m_u * 2 rho * dzeta,
+ * below 1e-4 of the roll inertia per millimetre. */
+#define VD_MASS_REFRESH_TRAVEL 1e-3
+typedef struct vd_mass_cache {
+    int valid;
+    double zeta[VD_NWHEEL]; /* carrier travel the factor was made at [m] */
+    double L[6][6];         /* Cholesky factor (lower) of the reduced 6x6 matrix */
+    double b[VD_NWHEEL][6]; /* carrier coupling columns */
+    double d[VD_NWHEEL];    /* carrier diagonal m_i |e_i|^2 */
+    double bd[VD_NWHEEL][6]; /* b / d */
+} vd_mass_cache;
+
+typedef struct vd_model {
+    const vd_vehicle_params *p;
+    const vd_road *road;
+    vd_model_switches sw;
+    vd_model_geom g;
+    vd_vehicle_state s;
+    vd_vehicle_out out;
+    vd_mass_cache mc;
+} vd_model;
+
+/* Slip angle from the contact velocities (ISO 8855 sign: positive when the
+ * contact point moves to the left of the wheel heading) [rad]. */
+double vd_wheel_alpha(const vd_wheel_out *w);
+
+/* Set up geometry and put the car at static equilibrium on the road at
+ * (x0, y0) heading yaw0, moving forward at speed v0 (wheels rolling,
+ * a gear chosen for v0). */
+vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *road,
+                        double x0, double y0, double yaw0, double v0, vd_error *err);
+
+/* Advance by dt. Returns VD_ERR_DIVERGED with err naming the stage and
+ * state when a value becomes non-finite or absurd. */
+vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double dt, vd_error *err);
+
+/* Total mechanical energy [J]: kinetic (chassis, carriers, wheel spin) +
+ * gravity (relative to Z = 0) + springs, bars, stops and tire radial springs.
+ * For energy tests. */
+double vd_model_energy(const vd_model *m);
+
+/* Total-vehicle CG position, inertial [m]. */
+void vd_model_cg(const vd_model *m, double out[3]);
+
+#endif

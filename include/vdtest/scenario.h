@@ -1,0 +1,110 @@
+/* vdtest — scenario (maneuver) definition: what is driven, on which road,
+ * with which criteria. Filled by the config loader; read-only during a run.
+ *
+ * YAML keys equal the field names, nested as the structs nest
+ * (maneuver.initial_speed, road.mu, simulation.dt, criteria.<kpi>.max). */
+#ifndef VDTEST_SCENARIO_H
+#define VDTEST_SCENARIO_H
+
+#include "vdtest/status.h"
+#include "vdtest/vehicle.h"
+
+#define VD_MAX_ZONES 16
+#define VD_MAX_CRITERIA 32
+#define VD_MAX_SPEEDS 32
+
+typedef enum vd_maneuver_type {
+    VD_MAN_OPEN_LOOP = 0,    /* "open-loop": steering/throttle/brake tables */
+    VD_MAN_ACCELERATION = 1, /* "acceleration": full throttle from standstill */
+    VD_MAN_BRAKING = 2,      /* "braking": straight-line full braking */
+    VD_MAN_STEP_STEER = 3,   /* "step-steer": ISO 7401 */
+    VD_MAN_STEADY_CIRCLE = 4 /* "steady-circle": ISO 4138 constant radius */
+} vd_maneuver_type;
+
+/* Friction zone: station range along X (the straight road of this issue;
+ * station along the centre line once roads have one), left (y > 0) and right
+ * (y < 0) side separately. */
+typedef struct vd_friction_zone {
+    double from;     /* [m] */
+    double to;       /* [m] */
+    double mu_left;  /* [-] */
+    double mu_right; /* [-] */
+} vd_friction_zone;
+
+typedef struct vd_road_params {
+    double mu; /* friction everywhere outside zones [-] */
+    int n_zones;
+    vd_friction_zone zones[VD_MAX_ZONES]; /* YAML: road.friction_zones (list) */
+} vd_road_params;
+
+typedef struct vd_maneuver_params {
+    vd_maneuver_type type;
+    double initial_speed; /* [m/s]; 0 starts at rest */
+    int abs;              /* -1 = as the vehicle file says, 0 off, 1 on */
+
+    /* braking */
+    double brake_start; /* time the pedal starts to move [s] */
+    double brake_pedal; /* pedal fraction held [-] */
+    double brake_ramp;  /* pedal application time 0 -> brake_pedal [s] */
+
+    /* acceleration */
+    double throttle; /* pedal fraction [-] */
+
+    /* step steer */
+    double steer_start;     /* [s] */
+    double steer_amplitude; /* steering-wheel angle [rad] */
+    double steer_ramp;      /* [s] */
+
+    /* steady circle */
+    double radius;          /* [m] */
+    int n_speeds;
+    double speeds[VD_MAX_SPEEDS]; /* [m/s] */
+    double hold_time;             /* settle + measure per speed point [s] */
+
+    /* open-loop tables, time [s] -> value (steering-wheel angle [rad],
+     * throttle [-], brake pedal [-]); n = 0 means "not given" */
+    vd_curve steering;
+    vd_curve throttle_table;
+    vd_curve brake_table;
+} vd_maneuver_params;
+
+typedef struct vd_external_params {
+    double force[3];  /* at the CG, vehicle (body) axes [N] */
+    double moment[3]; /* about the CG, body axes [N m] */
+    double start;     /* [s] */
+    double end;       /* [s] */
+} vd_external_params;
+
+typedef enum vd_format { VD_FMT_CSV_GZ = 0, VD_FMT_CSV = 1 } vd_format;
+
+typedef struct vd_sim_params {
+    double dt;          /* integration step [s], 0.1e-3 .. 2e-3 */
+    double duration;    /* maximum simulated time [s] */
+    double output_rate; /* trace rows per simulated second [Hz] */
+    vd_format format;
+} vd_sim_params;
+
+typedef struct vd_criterion {
+    char kpi[64]; /* KPI name, e.g. "stopping_distance_m" */
+    int has_min, has_max;
+    double min, max;
+    int line, col; /* where it was written, for error messages */
+} vd_criterion;
+
+typedef struct vd_scenario {
+    char name[128];
+    char description[512];
+    char path[1024];         /* the scenario file */
+    char vehicle_path[1024]; /* resolved against the scenario's directory */
+    vd_maneuver_params maneuver;
+    vd_road_params road;
+    vd_external_params external;
+    vd_sim_params simulation;
+    int n_criteria;
+    vd_criterion criteria[VD_MAX_CRITERIA]; /* YAML: criteria: {kpi: {min:, max:}} */
+    double max_sideslip; /* spin-out bound on body sideslip [rad] */
+} vd_scenario;
+
+void vd_scenario_defaults(vd_scenario *s);
+
+#endif

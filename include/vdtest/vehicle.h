@@ -1,0 +1,204 @@
+/* vdtest — vehicle parameters (read-only during a run), state and step.
+ *
+ * VEDYNA-class full-car model in minimal coordinates: chassis (6 DOF),
+ * four wheel carriers (vertical travel, 1 DOF each), four wheels (spin,
+ * 1 DOF each) = 9 rigid bodies; TMeasy tires with first-order deflection
+ * dynamics; steering, powertrain (engine, torque converter, automatic
+ * gearbox, open differentials), brakes with pressure lag, ABS.
+ *
+ * Axes: ISO 8855 (x forward, y left, z up). Units: SI. Wheel index order
+ * everywhere: 0 FL, 1 FR, 2 RL, 3 RR. Axle index: 0 front, 1 rear.
+ *
+ * The YAML key of every parameter is the field name, nested as the structs
+ * nest (e.g. vehicle.suspension.front.spring_rate). */
+#ifndef VDTEST_VEHICLE_H
+#define VDTEST_VEHICLE_H
+
+#include "vdtest/status.h"
+
+#define VD_NWHEEL 4
+#define VD_MAX_CURVE 64 /* points in a tabulated curve or input table */
+#define VD_MAX_GEARS 10
+
+enum { VD_FL = 0, VD_FR = 1, VD_RL = 2, VD_RR = 3 };
+
+/* A tabulated curve y(x), linear interpolation, constant extrapolation. */
+typedef struct vd_curve {
+    int n;                  /* number of points, 2..VD_MAX_CURVE */
+    double x[VD_MAX_CURVE]; /* strictly increasing */
+    double y[VD_MAX_CURVE];
+} vd_curve;
+
+double vd_curve_eval(const vd_curve *c, double x);
+/* Value and slope dy/dx of the segment x lies on (0 outside the table). */
+double vd_curve_eval_d(const vd_curve *c, double x, double *dydx);
+
+/* ---- tire (TMeasy) ------------------------------------------------------ */
+/* Each characteristic value is given at nominal load fz_nom ("_1") and at
+ * twice the nominal load ("_2"); forces as ratios F/Fz (i.e. friction
+ * coefficients) so a value reads like the number an engineer quotes. */
+typedef struct vd_tire_params {
+    double radius;        /* unloaded radius r0 [m] */
+    double width;         /* section width [m] (footprint only) */
+    double fz_nom;        /* nominal load Fn [N] */
+    double cz;            /* radial stiffness [N/m] */
+    double dz;            /* radial damping [N s/m] */
+    double cx;            /* longitudinal deflection stiffness [N/m] */
+    double dx;            /* longitudinal deflection damping [N s/m] */
+    double cy;            /* lateral deflection stiffness [N/m] */
+    double dy;            /* lateral deflection damping [N s/m] */
+    double mu_nom;        /* road friction the characteristics were measured on [-] */
+    /* longitudinal: initial slope per load dF0/Fz [-], peak slip, peak F/Fz,
+     * sliding slip, sliding F/Fz */
+    double dfx0_1, dfx0_2; /* [1] (N per unit slip per N load) */
+    double sxm_1, sxm_2;   /* [-] */
+    double fxm_1, fxm_2;   /* [-] */
+    double sxs_1, sxs_2;   /* [-] */
+    double fxs_1, fxs_2;   /* [-] */
+    /* lateral: same, slip = tan(slip angle) */
+    double dfy0_1, dfy0_2; /* [1/rad ~ per unit slip] */
+    double sym_1, sym_2;
+    double fym_1, fym_2;
+    double sys_1, sys_2;
+    double fys_1, fys_2;
+    /* aligning torque: pneumatic trail n/L at zero slip, slip where the
+     * trail crosses zero, slip where it returns to zero */
+    double ntrail0_1, ntrail0_2; /* n/L [-] */
+    double sy0_1, sy0_2;         /* [-] */
+    double sye_1, sye_2;         /* [-] */
+    double contact_length;       /* L at nominal load [m] */
+    double rolling_resistance;   /* fr [-] */
+    double v_n;                  /* slip regularisation speed vN [m/s] */
+} vd_tire_params;
+
+/* ---- suspension, per axle ---------------------------------------------- */
+typedef struct vd_suspension_params {
+    double spring_rate;        /* wheel rate of the spring [N/m] */
+    double damper_bump;        /* damping in compression at the wheel [N s/m] */
+    double damper_rebound;     /* damping in extension at the wheel [N s/m] */
+    double bump_stop_gap;      /* compression travel before the bump stop [m] */
+    double bump_stop_rate;     /* bump stop stiffness [N/m] */
+    double rebound_stop_gap;   /* extension travel before the rebound stop [m] */
+    double rebound_stop_rate;  /* rebound stop stiffness [N/m] */
+    double anti_roll_bar;      /* roll stiffness of the bar [N m/rad] */
+    double roll_center_height; /* kinematic roll centre above ground [m] */
+    double unsprung_mass;      /* per wheel: carrier + wheel + brake [kg] */
+    double wheel_inertia;      /* spin inertia per wheel incl. brake disc
+                                * and drivetrain share [kg m^2] */
+} vd_suspension_params;
+
+/* ---- steering ----------------------------------------------------------- */
+typedef struct vd_steering_params {
+    double ratio;             /* steering-wheel angle / mean road-wheel angle [-] */
+    double ackermann;         /* 0 parallel, 1 full Ackermann [-] */
+    double max_wheel_angle;   /* stop on the mean road-wheel angle [rad] */
+    double column_stiffness;  /* torsion-bar + assist stiffness at the wheel [N m/rad] */
+    double caster_trail;      /* mechanical trail [m] */
+    double time_constant;     /* rack response lag [s] */
+} vd_steering_params;
+
+/* ---- powertrain ---------------------------------------------------------- */
+typedef enum vd_layout { VD_FWD = 0, VD_RWD = 1, VD_AWD = 2 } vd_layout;
+
+typedef struct vd_engine_params {
+    vd_curve full_load;   /* torque [N m] vs engine speed [rad/s] */
+    vd_curve drag;        /* closed-throttle (friction) torque [N m, <= 0] vs speed [rad/s] */
+    double idle_speed;    /* [rad/s] */
+    double max_speed;     /* rev limiter [rad/s] */
+    double inertia;       /* crank + flywheel + converter pump [kg m^2] */
+} vd_engine_params;
+
+typedef struct vd_converter_params {
+    /* Torque converter: pump torque Tp = (w_p / K(SR))^2, turbine torque
+     * Tt = TR(SR) * Tp, SR = w_t / w_p. */
+    vd_curve k_factor;     /* capacity factor K [rad/s/sqrt(N m)] vs speed ratio SR */
+    vd_curve torque_ratio; /* TR [-] vs speed ratio SR */
+    double turbine_inertia; /* [kg m^2] */
+} vd_converter_params;
+
+typedef struct vd_gearbox_params {
+    int n_gears;                 /* forward gears */
+    double ratios[VD_MAX_GEARS]; /* gear ratios [-] */
+    double final_drive;          /* [-] */
+    double efficiency;           /* gearbox + final drive [-] */
+    double upshift_speed_full;   /* upshift at this engine-side (turbine) speed at full throttle [rad/s] */
+    double upshift_speed_light;  /* ... at zero throttle [rad/s] */
+    double downshift_speed;      /* downshift below this turbine speed after the shift [rad/s] */
+    double shift_time;           /* torque interruption / minimum time between shifts [s] */
+} vd_gearbox_params;
+
+typedef struct vd_powertrain_params {
+    vd_layout layout;
+    double front_share; /* AWD: fraction of drive torque to the front axle [-] */
+    vd_engine_params engine;
+    vd_converter_params converter;
+    vd_gearbox_params gearbox;
+} vd_powertrain_params;
+
+/* ---- brakes and ABS ------------------------------------------------------ */
+typedef struct vd_brake_params {
+    double max_pressure;     /* master-cylinder pressure at full pedal [Pa] */
+    double max_torque;       /* total brake torque of all four wheels at max pressure [N m] */
+    double front_share;      /* fraction of max_torque on the front axle [-] */
+    double time_constant;    /* wheel-pressure build-up lag [s] */
+} vd_brake_params;
+
+typedef struct vd_abs_params {
+    int enabled;         /* 0/1; a scenario may override */
+    double target_slip;  /* desired longitudinal slip (braking, positive) [-] */
+    double kp;           /* proportional gain [1/slip] */
+    double ki;           /* integral gain [1/(slip s)] */
+    double min_speed;    /* controller off below this vehicle speed [m/s] */
+} vd_abs_params;
+
+typedef struct vd_aero_params {
+    double drag_coefficient; /* cD [-] */
+    double frontal_area;     /* [m^2] */
+    double lift_front;       /* lift coefficient share at the front axle [-] */
+    double lift_rear;        /* [-] */
+    double air_density;      /* [kg/m^3] */
+} vd_aero_params;
+
+typedef struct vd_dimensions {
+    double length;         /* overall [m] */
+    double width;          /* overall, without mirrors [m] */
+    double front_overhang; /* front axle to front bumper [m] */
+    double rear_overhang;  /* rear axle to rear bumper [m] */
+} vd_dimensions;
+
+typedef struct vd_inertia_params {
+    double roll;  /* sprung mass Ixx about its CG [kg m^2] */
+    double pitch; /* Iyy [kg m^2] */
+    double yaw;   /* Izz [kg m^2] */
+    double xz;    /* product of inertia Ixz [kg m^2] */
+} vd_inertia_params;
+
+typedef struct vd_vehicle_params {
+    char name[128];
+    char description[512];
+    double mass;             /* total mass incl. unsprung [kg] */
+    double cg_height;        /* total-vehicle CG above ground at rest [m] */
+    double wheelbase;        /* [m] */
+    double cg_to_front_axle; /* horizontal, CG behind front axle [m] */
+    double track_front;      /* [m] */
+    double track_rear;       /* [m] */
+    vd_inertia_params inertia;
+    vd_dimensions dimensions;
+    vd_suspension_params suspension[2]; /* YAML: suspension.front / suspension.rear */
+    vd_tire_params tire[2];             /* YAML: tires.front / tires.rear */
+    vd_steering_params steering;
+    vd_powertrain_params powertrain;
+    vd_brake_params brakes;
+    vd_abs_params abs;
+    vd_aero_params aero;
+} vd_vehicle_params;
+
+/* Fill with a plausible mid-size car; the loader overlays the YAML. */
+void vd_vehicle_defaults(vd_vehicle_params *p);
+
+/* Physical consistency checks beyond single-value ranges (e.g. CG inside the
+ * wheelbase, sprung mass positive, TMeasy dF0 >= 2 FM / sM). Returns
+ * VD_ERR_INPUT with a message naming the offending key path. */
+vd_status vd_vehicle_check(const vd_vehicle_params *p, vd_error *err);
+
+#endif

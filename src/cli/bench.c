@@ -1,0 +1,235 @@
+/* vdtest bench — real-time factor of the full model: each scenario runs N
+ * times with a 100 Hz csv.gz trace (into a temporary directory, removed
+ * afterwards) and N times without a trace, so the output's share is
+ * visible. CPU time is the process's (CLOCK_PROCESS_CPUTIME_ID) around the
+ * whole vd_run call: set-up, the step loop, formatting, compression. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "vdtest/config.h"
+#include "vdtest/sim.h"
+
+#define MAX_SCENARIOS 32
+#define MAX_RUNS 100000
+#define BENCH_RATE 100.0 /* Hz */
+
+static const char usage_text[] =
+    "usage: vdtest bench [-n N] [--scenario FILE]...\n"
+    "\n"
+    "Run each scenario N times with a 100 Hz csv.gz trace (written to a temporary\n"
+    "directory that is removed afterwards) and N times without a trace, and print\n"
+    "per scenario: simulated time, median CPU time per run with min and max,\n"
+    "median real-time factor (simulated s / CPU s), CPU ns per integration step,\n"
+    "and the trace's share of the CPU time. Single-threaded; pins nothing.\n"
+    "\n"
+    "Options:\n"
+    "  -n N               runs per scenario and variant (default 20)\n"
+    "  --scenario FILE    scenario to time (repeatable; default\n"
+    "                     scenarios/step-steer-80.yaml and\n"
+    "                     scenarios/braking-100-0-abs.yaml, or the embedded copies\n"
+    "                     when those are not found from the current directory)\n"
+    "  -h, --help         show this help\n";
+
+enum { O_N, O_SCENARIO, O_HELP };
+static const vd_opt opts[] = {
+    [O_N] = {"runs", 'n', 1},
+    [O_SCENARIO] = {"scenario", 0, 1},
+    [O_HELP] = {"help", 'h', 0},
+    {0, 0, 0},
+};
+
+static const char *const default_scenarios[] = {"scenarios/step-steer-80.yaml",
+                                                "scenarios/braking-100-0-abs.yaml"};
+
+typedef struct stats {
+    double median, min, max;
+} stats;
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static stats stats_of(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof v[0], cmp_double);
+    stats s = {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v[0], v[n - 1]};
+    return s;
+}
+
+/* n timed runs; cpu[i] per run. Returns VD_OK or the first failure. */
+static vd_status time_runs(const vd_scenario *sc, const vd_vehicle_params *veh,
+                           const vd_run_options *ro, int n, double *cpu, vd_result *res,
+                           vd_error *err)
+{
+    for (int i = 0; i < n; i++) {
+        double c0 = vd_cpu_now();
+        vd_status st = vd_run(sc, veh, ro, res, err);
+        cpu[i] = vd_cpu_now() - c0;
+        if (st != VD_OK)
+            return st;
+    }
+    return VD_OK;
+}
+
+static void print_row(const char *label, double sim, long long steps, stats s)
+{
+    printf("%-28s %8.3f %8lld %10.3f %10.3f %10.3f %9.0fx %8.0f\n", label, sim, steps,
+           s.median * 1e3, s.min * 1e3, s.max * 1e3, s.median > 0 ? sim / s.median : 0.0,
+           steps > 0 ? s.median / (double)steps * 1e9 : 0.0);
+}
+
+int vd_cmd_bench(int argc, char **argv)
+{
+    int rc = VD_EXIT_PASS, nruns = 20, nsc = 0;
+    const char *scen[MAX_SCENARIOS];
+    char embedded[2][128];
+    char tmpdir[1024] = "", trace[1100] = "";
+    double *cpu_tr = NULL, *cpu_no = NULL;
+    vd_scenario *sc = NULL;
+    vd_vehicle_params *veh = NULL;
+    vd_errlist *errs = NULL;
+    vd_result *res = NULL;
+    vd_error err;
+    vd_optparse p;
+    int k;
+
+    vd_opt_init(&p, argc, argv);
+    while ((k = vd_opt_next(&p, opts)) != VD_OPT_END) {
+        switch (k) {
+        case VD_OPT_ERROR:
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        case VD_OPT_POSITIONAL:
+            rc = vd_usage_error("bench", "unexpected argument '%s' (use --scenario FILE)", p.arg);
+            goto cleanup;
+        case O_N: {
+            char *end;
+            errno = 0;
+            long n = strtol(p.arg, &end, 10);
+            if (errno || end == p.arg || *end || n < 1 || n > MAX_RUNS) {
+                rc = vd_usage_error("bench", "-n '%s': expected a whole number 1..%d", p.arg,
+                                    MAX_RUNS);
+                goto cleanup;
+            }
+            nruns = (int)n;
+            break;
+        }
+        case O_SCENARIO:
+            if (nsc >= MAX_SCENARIOS) {
+                rc = vd_usage_error("bench", "more than %d scenarios", MAX_SCENARIOS);
+                goto cleanup;
+            }
+            scen[nsc++] = p.arg;
+            break;
+        case O_HELP:
+            fputs(usage_text, stdout);
+            goto cleanup;
+        }
+    }
+    if (nsc == 0) {
+        for (int i = 0; i < 2; i++) {
+            if (vd_file_exists(default_scenarios[i])) {
+                scen[nsc++] = default_scenarios[i];
+            } else {
+                snprintf(embedded[i], sizeof embedded[i], "embedded:%s", default_scenarios[i]);
+                scen[nsc++] = embedded[i];
+            }
+        }
+    }
+
+    cpu_tr = malloc((size_t)nruns * sizeof *cpu_tr);
+    cpu_no = malloc((size_t)nruns * sizeof *cpu_no);
+    sc = malloc(sizeof *sc);
+    veh = malloc(sizeof *veh);
+    errs = malloc(sizeof *errs);
+    res = malloc(sizeof *res);
+    if (!cpu_tr || !cpu_no || !sc || !veh || !errs || !res) {
+        fprintf(stderr, "vdtest bench: out of memory\n");
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    /* validate every scenario before timing anything */
+    for (int i = 0; i < nsc; i++) {
+        if (vd_config_load(scen[i], NULL, 0, sc, veh, errs) != VD_OK) {
+            vd_print_errors(errs);
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+    }
+    const char *base = getenv("TMPDIR");
+    snprintf(tmpdir, sizeof tmpdir, "%s/vdtest-bench-XXXXXX", base && *base ? base : "/tmp");
+    if (!mkdtemp(tmpdir)) {
+        fprintf(stderr, "%s: cannot create temporary directory: %s\n", tmpdir, strerror(errno));
+        tmpdir[0] = '\0';
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    snprintf(trace, sizeof trace, "%s/trace.csv.gz", tmpdir);
+
+    printf("vdtest bench: %d runs per scenario and variant; trace %g Hz csv.gz; CPU time per "
+           "run\n\n",
+           nruns, BENCH_RATE);
+    printf("%-28s %8s %8s %10s %10s %10s %10s %8s\n", "scenario", "sim [s]", "steps",
+           "med [ms]", "min [ms]", "max [ms]", "RT factor", "ns/step");
+    double tot_sim = 0, tot_cpu = 0;
+    for (int i = 0; i < nsc; i++) {
+        if (vd_config_load(scen[i], NULL, 0, sc, veh, errs) != VD_OK) {
+            vd_print_errors(errs);
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+        double rate = BENCH_RATE;
+        if (rate * sc->simulation.dt > 1.0)
+            rate = 1.0 / sc->simulation.dt;
+        vd_run_options with = {trace, VD_FMT_CSV_GZ, rate, sc->simulation.dt};
+        vd_run_options without = {NULL, VD_FMT_CSV_GZ, rate, sc->simulation.dt};
+        vd_status st;
+        double warm;
+        /* one untimed warm-up run (page faults, caches) */
+        if ((st = time_runs(sc, veh, &without, 1, &warm, res, &err)) != VD_OK ||
+            (st = time_runs(sc, veh, &with, nruns, cpu_tr, res, &err)) != VD_OK) {
+            vd_print_error(&err);
+            rc = st == VD_ERR_INPUT ? VD_EXIT_USAGE : VD_EXIT_INTERNAL;
+            goto cleanup;
+        }
+        double sim = res->sim_time_s;
+        long long steps = res->steps;
+        if ((st = time_runs(sc, veh, &without, nruns, cpu_no, res, &err)) != VD_OK) {
+            vd_print_error(&err);
+            rc = st == VD_ERR_INPUT ? VD_EXIT_USAGE : VD_EXIT_INTERNAL;
+            goto cleanup;
+        }
+        stats with_s = stats_of(cpu_tr, nruns), without_s = stats_of(cpu_no, nruns);
+        print_row(sc->name, sim, steps, with_s);
+        print_row("  without trace", sim, steps, without_s);
+        printf("  trace share of CPU: %.0f %%\n",
+               with_s.median > 0 ? 100.0 * (with_s.median - without_s.median) / with_s.median
+                                 : 0.0);
+        tot_sim += sim;
+        tot_cpu += with_s.median;
+    }
+    if (tot_cpu > 0)
+        printf("\nall scenarios with trace: %.0fx real time (%.3f s simulated in %.2f ms CPU "
+               "per set)\n",
+               tot_sim / tot_cpu, tot_sim, tot_cpu * 1e3);
+
+cleanup:
+    if (trace[0])
+        unlink(trace);
+    if (tmpdir[0] && rmdir(tmpdir) != 0)
+        fprintf(stderr, "%s: cannot remove: %s\n", tmpdir, strerror(errno));
+    free(cpu_tr);
+    free(cpu_no);
+    free(sc);
+    free(veh);
+    free(errs);
+    free(res);
+    return rc;
+}

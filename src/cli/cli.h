@@ -1,0 +1,67 @@
+/* vdtest — command-line interface, private to src/cli and src/main.c.
+ *
+ * Every subcommand is `int vd_cmd_X(int argc, char **argv)` with argv[0]
+ * the subcommand's name; it parses its own options, prints its usage on
+ * --help (stdout, exit 0) and returns the process exit code. */
+#ifndef VDTEST_CLI_H
+#define VDTEST_CLI_H
+
+#include <stddef.h>
+
+#include "vdtest/config.h"
+#include "vdtest/status.h"
+
+/* Exit codes (README "Exit codes"). */
+enum {
+    VD_EXIT_PASS = 0,     /* success; the verdict is pass */
+    VD_EXIT_FAIL = 1,     /* the maneuver's verdict is fail */
+    VD_EXIT_USAGE = 2,    /* bad input or usage */
+    VD_EXIT_INTERNAL = 3  /* internal error, write error, simulation diverged */
+};
+
+int vd_cmd_run(int argc, char **argv);
+int vd_cmd_validate(int argc, char **argv);
+int vd_cmd_signals(int argc, char **argv);
+int vd_cmd_bench(int argc, char **argv);
+
+/* ---- option parsing (opt.c) ---------------------------------------------- */
+typedef struct vd_opt {
+    const char *name; /* long name without "--" */
+    char key;         /* short letter, 0 if none */
+    int has_arg;      /* takes a value: "--name V", "--name=V", "-k V", "-kV" */
+} vd_opt;
+
+typedef struct vd_optparse {
+    int argc;
+    char **argv;
+    int i;          /* next argv index */
+    int no_options; /* after "--" */
+    const char *arg; /* the option's value or the positional argument */
+} vd_optparse;
+
+enum { VD_OPT_END = -1, VD_OPT_POSITIONAL = -2, VD_OPT_ERROR = -3 };
+
+void vd_opt_init(vd_optparse *p, int argc, char **argv);
+/* Index into opts (terminated by a zero entry) of the next option, or
+ * VD_OPT_POSITIONAL (p->arg), VD_OPT_END, VD_OPT_ERROR (message printed to
+ * stderr as "vdtest CMD: ..."). */
+int vd_opt_next(vd_optparse *p, const vd_opt *opts);
+
+/* "vdtest CMD: message" and "Try 'vdtest CMD --help'." on stderr;
+ * returns VD_EXIT_USAGE. */
+int vd_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* ---- helpers (util.c) ------------------------------------------------------ */
+/* Print every error of errs to stderr, one "FILE:LINE:COL: message" each. */
+void vd_print_errors(const vd_errlist *errs);
+void vd_print_error(const vd_error *err);
+/* SHA-256 hex of a file or of an embedded file ("embedded:..."). */
+vd_status vd_hash_input(const char *path, char out[65], vd_error *err);
+/* 3 significant digits, plain notation, "n/a" for NaN ("36.2", "9.81", "1520"). */
+void vd_fmt_short(char *buf, size_t n, double v);
+/* CPU time of the process [s]. */
+double vd_cpu_now(void);
+/* Does a regular file exist at path? */
+int vd_file_exists(const char *path);
+
+#endif

@@ -1,0 +1,94 @@
+/* vdtest — a small reentrant option parser (no getopt globals): long options
+ * "--name", "--name=V", "--name V", short "-k", "-kV", "-k V", "--" ends
+ * the options, "-" alone is a positional argument. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+void vd_opt_init(vd_optparse *p, int argc, char **argv)
+{
+    p->argc = argc;
+    p->argv = argv;
+    p->i = 1; /* argv[0] is the subcommand */
+    p->no_options = 0;
+    p->arg = NULL;
+}
+
+int vd_usage_error(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "vdtest %s: ", cmd);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\nTry 'vdtest %s --help'.\n", cmd);
+    return VD_EXIT_USAGE;
+}
+
+int vd_opt_next(vd_optparse *p, const vd_opt *opts)
+{
+    const char *cmd = p->argv[0];
+    p->arg = NULL;
+    if (p->i >= p->argc)
+        return VD_OPT_END;
+    const char *a = p->argv[p->i++];
+    if (p->no_options || a[0] != '-' || a[1] == '\0') {
+        p->arg = a;
+        return VD_OPT_POSITIONAL;
+    }
+    if (strcmp(a, "--") == 0) {
+        p->no_options = 1;
+        return vd_opt_next(p, opts);
+    }
+    if (a[1] == '-') {
+        const char *name = a + 2;
+        const char *eq = strchr(name, '=');
+        size_t len = eq ? (size_t)(eq - name) : strlen(name);
+        for (int k = 0; opts[k].name; k++) {
+            if (strlen(opts[k].name) != len || strncmp(opts[k].name, name, len) != 0)
+                continue;
+            if (!opts[k].has_arg) {
+                if (eq) {
+                    vd_usage_error(cmd, "option '--%s' takes no value", opts[k].name);
+                    return VD_OPT_ERROR;
+                }
+                return k;
+            }
+            if (eq) {
+                p->arg = eq + 1;
+            } else if (p->i < p->argc) {
+                p->arg = p->argv[p->i++];
+            } else {
+                vd_usage_error(cmd, "option '--%s' needs a value", opts[k].name);
+                return VD_OPT_ERROR;
+            }
+            return k;
+        }
+        vd_usage_error(cmd, "unknown option '%.*s'", (int)(len + 2), a);
+        return VD_OPT_ERROR;
+    }
+    for (int k = 0; opts[k].name; k++) {
+        if (!opts[k].key || opts[k].key != a[1])
+            continue;
+        if (!opts[k].has_arg) {
+            if (a[2]) {
+                vd_usage_error(cmd, "unknown option '%s'", a);
+                return VD_OPT_ERROR;
+            }
+            return k;
+        }
+        if (a[2]) {
+            p->arg = a + 2;
+        } else if (p->i < p->argc) {
+            p->arg = p->argv[p->i++];
+        } else {
+            vd_usage_error(cmd, "option '-%c' needs a value", a[1]);
+            return VD_OPT_ERROR;
+        }
+        return k;
+    }
+    vd_usage_error(cmd, "unknown option '%s'", a);
+    return VD_OPT_ERROR;
+}

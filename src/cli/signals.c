@@ -1,0 +1,54 @@
+/* vdtest signals — the columns of a trace, in order, with units. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "vdtest/sim.h"
+
+static const char usage_text[] =
+    "usage: vdtest signals\n"
+    "\n"
+    "List every signal a trace carries, in column order: name, unit,\n"
+    "description. Line 1 of a trace holds these names, line 2 the units.\n"
+    "\n"
+    "Options:\n"
+    "  -h, --help   show this help\n";
+
+enum { O_HELP };
+static const vd_opt opts[] = {[O_HELP] = {"help", 'h', 0}, {0, 0, 0}};
+
+int vd_cmd_signals(int argc, char **argv)
+{
+    int rc = VD_EXIT_PASS;
+    vd_optparse p;
+    int k;
+    vd_opt_init(&p, argc, argv);
+    while ((k = vd_opt_next(&p, opts)) != VD_OPT_END) {
+        if (k == VD_OPT_ERROR) {
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+        if (k == O_HELP) {
+            fputs(usage_text, stdout);
+            goto cleanup;
+        }
+        rc = vd_usage_error("signals", "unexpected argument '%s'", p.arg);
+        goto cleanup;
+    }
+    int n = vd_signal_count();
+    int wn = 4, wu = 4;
+    for (int i = 0; i < n; i++) {
+        const vd_signal_info *s = vd_signal_get(i);
+        if ((int)strlen(s->name) > wn)
+            wn = (int)strlen(s->name);
+        if ((int)strlen(s->unit) > wu)
+            wu = (int)strlen(s->unit);
+    }
+    printf("%-*s  %-*s  %s\n", wn, "NAME", wu, "UNIT", "DESCRIPTION");
+    for (int i = 0; i < n; i++) {
+        const vd_signal_info *s = vd_signal_get(i);
+        printf("%-*s  %-*s  %s\n", wn, s->name, wu, s->unit, s->description);
+    }
+cleanup:
+    return rc;
+}

@@ -1,0 +1,73 @@
+/* vdtest — helpers shared by the subcommands. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "cli.h"
+#include "vdtest/io.h"
+
+void vd_print_error(const vd_error *err)
+{
+    char line[2048];
+    vd_error_format(err, line, sizeof line);
+    fprintf(stderr, "%s\n", line);
+}
+
+void vd_print_errors(const vd_errlist *errs)
+{
+    for (int i = 0; i < errs->n; i++)
+        vd_print_error(&errs->e[i]);
+    if (errs->dropped > 0)
+        fprintf(stderr, "... and %d more error%s\n", errs->dropped,
+                errs->dropped == 1 ? "" : "s");
+}
+
+#define EMBEDDED_PREFIX "embedded:"
+
+vd_status vd_hash_input(const char *path, char out[65], vd_error *err)
+{
+    size_t plen = strlen(EMBEDDED_PREFIX);
+    if (strncmp(path, EMBEDDED_PREFIX, plen) == 0) {
+        const char *data;
+        size_t len;
+        if (vd_embedded_find(path + plen, &data, &len) != 0 &&
+            vd_embedded_find(path, &data, &len) != 0)
+            return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0,
+                                "no such file embedded in this binary");
+        vd_sha256_hex(data, len, out);
+        return VD_OK;
+    }
+    return vd_sha256_file(path, out, err);
+}
+
+void vd_fmt_short(char *buf, size_t n, double v)
+{
+    if (!isfinite(v)) {
+        snprintf(buf, n, "%s", isnan(v) ? "n/a" : v > 0 ? "inf" : "-inf");
+        return;
+    }
+    double a = fabs(v);
+    int decimals = 0;
+    if (a > 0 && a < 100)
+        decimals = 2 - (int)floor(log10(a));
+    if (decimals > 6)
+        decimals = 6;
+    snprintf(buf, n, "%.*f", decimals, v);
+    if (strcmp(buf, "-0") == 0 || strspn(buf, "-0.") == strlen(buf))
+        snprintf(buf, n, "0"); /* "-0.000" and friends */
+}
+
+double vd_cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int vd_file_exists(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
+}

@@ -1,0 +1,1260 @@
+/* vdtest — config: the schema (one key table per struct) and the binder.
+ *
+ * YAML key = struct field name, nested as the structs nest, except where a
+ * table says otherwise (suspension.front -> suspension[0], tires.rear ->
+ * tire[1], gearbox.ratios -> ratios[] + n_gears). Each numeric key has a
+ * dimension (units accepted) and a range; the binder reports every problem
+ * with the key path and the position, and keeps going. */
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cfg.h"
+#include "vdtest/maneuver.h"
+
+#define PI 3.14159265358979323846
+#define MAX_KEYS 64
+
+/* ---- schema types ---------------------------------------------------------- */
+typedef enum cfg_kind {
+    K_NUM,     /* double */
+    K_BOOL,    /* int 0/1 */
+    K_TRIBOOL, /* int 0/1, left as it is (-1) when absent */
+    K_STR,     /* char[size] */
+    K_ENUM,    /* names -> values through set() */
+    K_MAP,     /* sub-table at off */
+    K_CURVE,   /* vd_curve: list of [x, y] */
+    K_VEC3,    /* double[3] */
+    K_NUMLIST, /* double[max_n] with an int count at count_off */
+    K_CUSTOM   /* fn */
+} cfg_kind;
+
+typedef struct cfg_range {
+    double lo, hi;
+    unsigned char has_lo, has_hi, lo_open, hi_open;
+} cfg_range;
+
+typedef struct cfg_key cfg_key;
+typedef void (*cfg_custom_fn)(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                              const char *path);
+
+struct cfg_key {
+    const char *name;
+    cfg_kind kind;
+    vd_dim dim; /* K_NUM, K_VEC3, K_NUMLIST; a curve's x */
+    size_t off;
+    cfg_range range; /* the same; a curve's x */
+    int required;
+    const cfg_table *sub; /* K_MAP */
+    size_t size;          /* K_STR: buffer size */
+    size_t count_off;     /* K_NUMLIST */
+    int min_n, max_n;     /* K_NUMLIST, K_CURVE */
+    vd_dim ydim;          /* K_CURVE */
+    cfg_range yrange;
+    const char *const *enum_names; /* K_ENUM, NULL-terminated */
+    const int *enum_values;
+    void (*enum_set)(void *field, int value);
+    cfg_custom_fn fn; /* K_CUSTOM */
+};
+
+struct cfg_table {
+    const cfg_key *keys;
+    int n;
+};
+
+/* ---- ranges ------------------------------------------------------------------ */
+#define R_ANY {0, 0, 0, 0, 0, 0}
+#define R_GT(a) {(a), 0, 1, 0, 1, 0}
+#define R_GE(a) {(a), 0, 1, 0, 0, 0}
+#define R_CC(a, b) {(a), (b), 1, 1, 0, 0}  /* [a, b] */
+#define R_OC(a, b) {(a), (b), 1, 1, 1, 0}  /* (a, b] */
+#define R_OO(a, b) {(a), (b), 1, 1, 1, 1}  /* (a, b) */
+
+static int in_range(const cfg_range *r, double v)
+{
+    if (r->has_lo && (r->lo_open ? !(v > r->lo) : !(v >= r->lo)))
+        return 0;
+    if (r->has_hi && (r->hi_open ? !(v < r->hi) : !(v <= r->hi)))
+        return 0;
+    return 1;
+}
+
+/* The bound v violates ("> 0 kg"), and the whole range ("(0, 100000] kg"). */
+static void range_text(const cfg_range *r, double v, const char *unit, char *side, size_t sn,
+                       char *whole, size_t wn)
+{
+    const char *sp = unit[0] ? " " : "";
+    int low = r->has_lo && (r->lo_open ? !(v > r->lo) : !(v >= r->lo));
+    if (low)
+        snprintf(side, sn, "%s %.6g%s%s", r->lo_open ? ">" : ">=", r->lo, sp, unit);
+    else if (r->has_hi)
+        snprintf(side, sn, "%s %.6g%s%s", r->hi_open ? "<" : "<=", r->hi, sp, unit);
+    else
+        snprintf(side, sn, "finite");
+    whole[0] = '\0';
+    if (r->has_lo && r->has_hi)
+        snprintf(whole, wn, "%c%.6g, %.6g%c%s%s", r->lo_open ? '(' : '[', r->lo, r->hi,
+                 r->hi_open ? ')' : ']', sp, unit);
+}
+
+/* ---- errors ------------------------------------------------------------------- */
+void cfg_bind_error(cfg_binder *b, const cfg_node *n, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (n && n->ov >= 0 && n->ov < b->ovs.n)
+        cfg_errs_vadd(b->errs, b->ovs.file_of_ov[n->ov], 0, 0, fmt, ap);
+    else
+        cfg_errs_vadd(b->errs, b->file, n ? n->line : 0, n ? n->col : 0, fmt, ap);
+    va_end(ap);
+    b->errors++;
+}
+
+/* out = path.name (or name at the top), truncated to n. */
+static int join_path(char *out, size_t n, const char *path, const char *name)
+{
+    int r = path[0] ? snprintf(out, n, "%s.%s", path, name) : snprintf(out, n, "%s", name);
+    return r < 0 || (size_t)r >= n ? -1 : 0;
+}
+
+static void key_names(const cfg_table *t, const char **names, int *n)
+{
+    *n = 0;
+    for (int i = 0; i < t->n && i < MAX_KEYS; i++)
+        names[(*n)++] = t->keys[i].name;
+}
+
+static void list_names(const char *const *names, int n, char *buf, size_t len)
+{
+    size_t o = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < n && o < len; i++) {
+        int r = snprintf(buf + o, len - o, "%s%s", i ? ", " : "", names[i]);
+        if (r < 0)
+            break;
+        o += (size_t)r;
+    }
+}
+
+/* "unknown key 'x' in WHERE (did you mean 'y'?)" or "(valid keys: ...)". */
+static void unknown_key_text(const cfg_table *t, const char *key, const char *where, char *buf,
+                             size_t n)
+{
+    const char *names[MAX_KEYS];
+    int nn;
+    key_names(t, names, &nn);
+    const char *s = cfg_suggest(key, names, nn);
+    if (s) {
+        snprintf(buf, n, "unknown key '%.80s' in %s (did you mean '%s'?)", key, where, s);
+    } else {
+        char list[900];
+        list_names(names, nn, list, sizeof list);
+        snprintf(buf, n, "unknown key '%.80s' in %s (valid keys: %s)", key, where, list);
+    }
+}
+
+/* ---- scalars --------------------------------------------------------------- */
+/* "the key takes": a speed: km/h, ... */
+static void takes_text(vd_dim dim, char *buf, size_t n)
+{
+    if (dim == VD_DIM_NONE) {
+        snprintf(buf, n, "a plain number (or %%)");
+        return;
+    }
+    char units[160];
+    cfg_dim_units(dim, units, sizeof units);
+    snprintf(buf, n, "%s %s: %s", cfg_dim_article(dim), cfg_dim_name(dim), units);
+}
+
+static const char *expect_unit(vd_dim dim)
+{
+    return vd_dim_si_unit(dim);
+}
+
+/* Parse a number with units at n. label is the key name used in "X takes
+ * ...". plain_only: no unit suffix at all (KPI limits). Returns 0 or -1
+ * (reported). */
+static int get_number(cfg_binder *b, cfg_node *n, vd_dim dim, const cfg_range *range,
+                      const char *path, const char *label, int plain_only, double *out)
+{
+    char what[128];
+    const char *si = expect_unit(dim);
+    char expect[64];
+    if (si[0])
+        snprintf(expect, sizeof expect, "a number in %s", si);
+    else
+        snprintf(expect, sizeof expect, "a number");
+    if (n->kind != CFG_SCALAR || cfg_scalar_is_null(n)) {
+        cfg_node_describe(n, what, sizeof what);
+        cfg_bind_error(b, n, "%s: expected %s, found %s", path, expect, what);
+        return -1;
+    }
+    if (n->quoted) {
+        cfg_node_describe(n, what, sizeof what);
+        cfg_bind_error(b, n, "%s: expected %s, found %s (write numbers without quotes)", path,
+                       expect, what);
+        return -1;
+    }
+    if (memchr(n->text, '\0', n->len)) {
+        cfg_bind_error(b, n, "%s: expected %s, found text with a NUL byte", path, expect);
+        return -1;
+    }
+    cfg_uparse r;
+    cfg_ures res = cfg_units_parse(n->text, dim, &r);
+    if (res == CFG_U_OK && plain_only && r.has_unit) {
+        cfg_bind_error(b, n, "%s: expected a plain number without a unit, found '%s' (the "
+                             "KPI's unit is part of its name)",
+                       path, r.unit);
+        return -1;
+    }
+    char takes[200];
+    switch (res) {
+    case CFG_U_OK:
+        break;
+    case CFG_U_EMPTY:
+    case CFG_U_NOTNUM:
+        cfg_node_describe(n, what, sizeof what);
+        cfg_bind_error(b, n, "%s: expected %s, found %s", path, expect, what);
+        return -1;
+    case CFG_U_NONFINITE:
+        cfg_bind_error(b, n, "%s: value must be finite (got '%.40s')", path, n->text);
+        return -1;
+    case CFG_U_UNKNOWN_UNIT:
+        takes_text(dim, takes, sizeof takes);
+        if (plain_only)
+            cfg_bind_error(b, n, "%s: expected a plain number, found '%.40s'", path, n->text);
+        else
+            cfg_bind_error(b, n, "%s: unknown unit '%s'; %s takes %s", path, r.unit, label,
+                           takes);
+        return -1;
+    case CFG_U_WRONG_DIM:
+        takes_text(dim, takes, sizeof takes);
+        if (plain_only)
+            cfg_bind_error(b, n, "%s: expected a plain number, found '%.40s'", path, n->text);
+        else
+            cfg_bind_error(b, n, "%s: '%s' is %s %s; %s takes %s", path, r.unit,
+                           cfg_dim_article(r.found_dim), cfg_dim_name(r.found_dim), label,
+                           takes);
+        return -1;
+    }
+    if (range && !in_range(range, r.value)) {
+        char side[64], whole[96], got[128], allowed[128] = "";
+        range_text(range, r.value, si, side, sizeof side, whole, sizeof whole);
+        if (r.has_unit)
+            snprintf(got, sizeof got, "%.40s = %.6g%s%s", n->text, r.value, si[0] ? " " : "",
+                     si);
+        else
+            snprintf(got, sizeof got, "%.40s", n->text);
+        if (whole[0])
+            snprintf(allowed, sizeof allowed, "; allowed: %s", whole);
+        cfg_bind_error(b, n, "%s: must be %s (got %s)%s", path, side, got, allowed);
+        return -1;
+    }
+    *out = r.value;
+    return 0;
+}
+
+static int ieq(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++) {
+        int ca = *a >= 'A' && *a <= 'Z' ? *a - 'A' + 'a' : *a;
+        int cb = *b >= 'A' && *b <= 'Z' ? *b - 'A' + 'a' : *b;
+        if (ca != cb)
+            return 0;
+    }
+    return *a == *b;
+}
+
+static int get_bool(cfg_binder *b, cfg_node *n, const char *path, int *out)
+{
+    static const char *const t[] = {"true", "yes", "on"};
+    static const char *const f[] = {"false", "no", "off"};
+    if (n->kind == CFG_SCALAR && !n->quoted) {
+        for (int i = 0; i < 3; i++) {
+            if (ieq(n->text, t[i])) {
+                *out = 1;
+                return 0;
+            }
+            if (ieq(n->text, f[i])) {
+                *out = 0;
+                return 0;
+            }
+        }
+    }
+    char what[128];
+    cfg_node_describe(n, what, sizeof what);
+    cfg_bind_error(b, n, "%s: expected true or false, found %s", path, what);
+    return -1;
+}
+
+/* A string value (any scalar). Returns its text or NULL (reported). */
+static const char *get_text(cfg_binder *b, cfg_node *n, const char *path, size_t size)
+{
+    char what[128];
+    if (n->kind != CFG_SCALAR) {
+        cfg_node_describe(n, what, sizeof what);
+        cfg_bind_error(b, n, "%s: expected text, found %s", path, what);
+        return NULL;
+    }
+    if (memchr(n->text, '\0', n->len)) {
+        cfg_bind_error(b, n, "%s: text contains a NUL byte", path);
+        return NULL;
+    }
+    if (n->len >= size) {
+        cfg_bind_error(b, n, "%s: too long (%zu bytes; at most %zu)", path, n->len, size - 1);
+        return NULL;
+    }
+    return n->text;
+}
+
+/* ---- lists ----------------------------------------------------------------- */
+static int expect_seq(cfg_binder *b, cfg_node *n, const char *path, const char *of)
+{
+    if (n->kind == CFG_SEQ)
+        return 0;
+    char what[128];
+    cfg_node_describe(n, what, sizeof what);
+    cfg_bind_error(b, n, "%s: expected a list %s, found %s", path, of, what);
+    return -1;
+}
+
+static void bind_curve(cfg_binder *b, const cfg_key *k, cfg_node *n, vd_curve *out,
+                       const char *path)
+{
+    if (expect_seq(b, n, path, "of [x, y] points") != 0)
+        return;
+    if (n->n < k->min_n) {
+        cfg_bind_error(b, n, "%s: needs at least %d point%s [x, y], found %d", path, k->min_n,
+                       k->min_n == 1 ? "" : "s", n->n);
+        return;
+    }
+    if (n->n > VD_MAX_CURVE) {
+        cfg_bind_error(b, n, "%s: too many points (%d; at most %d)", path, n->n, VD_MAX_CURVE);
+        return;
+    }
+    vd_curve c;
+    memset(&c, 0, sizeof c);
+    int bad = 0;
+    char xl[96], yl[96];
+    snprintf(xl, sizeof xl, "%s x", k->name);
+    snprintf(yl, sizeof yl, "%s y", k->name);
+    for (int i = 0; i < n->n; i++) {
+        cfg_node *pt = n->e[i].val;
+        pt->bound = 1;
+        char pp[320];
+        snprintf(pp, sizeof pp, "%s[%d]", path, i);
+        if (pt->kind != CFG_SEQ || pt->n != 2) {
+            char what[128];
+            if (pt->kind == CFG_SEQ)
+                snprintf(what, sizeof what, "a list of %d", pt->n);
+            else
+                cfg_node_describe(pt, what, sizeof what);
+            cfg_bind_error(b, pt, "%s: expected a point [x, y], found %s", pp, what);
+            bad = 1;
+            continue;
+        }
+        char px[340], py[340];
+        snprintf(px, sizeof px, "%s[0]", pp);
+        snprintf(py, sizeof py, "%s[1]", pp);
+        pt->e[0].val->bound = pt->e[1].val->bound = 1;
+        int ex = get_number(b, pt->e[0].val, k->dim, &k->range, px, xl, 0, &c.x[i]);
+        int ey = get_number(b, pt->e[1].val, k->ydim, &k->yrange, py, yl, 0, &c.y[i]);
+        if (ex || ey) {
+            bad = 1;
+            continue;
+        }
+        if (i > 0 && !bad && !(c.x[i] > c.x[i - 1])) {
+            cfg_bind_error(b, pt->e[0].val,
+                           "%s: x must be strictly increasing (got %.6g after %.6g)", px,
+                           c.x[i], c.x[i - 1]);
+            bad = 1;
+        }
+    }
+    if (!bad) {
+        c.n = n->n;
+        *out = c;
+    }
+}
+
+static void bind_numlist(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                         const char *path)
+{
+    if (expect_seq(b, n, path, "of numbers") != 0)
+        return;
+    if (n->n < k->min_n || n->n > k->max_n) {
+        cfg_bind_error(b, n, "%s: needs %d to %d values, found %d", path, k->min_n, k->max_n,
+                       n->n);
+        return;
+    }
+    double v[64];
+    int bad = 0;
+    for (int i = 0; i < n->n; i++) {
+        char pp[320];
+        snprintf(pp, sizeof pp, "%s[%d]", path, i);
+        n->e[i].val->bound = 1;
+        if (get_number(b, n->e[i].val, k->dim, &k->range, pp, k->name, 0, &v[i]) != 0)
+            bad = 1;
+    }
+    if (bad)
+        return;
+    double *dst = (double *)((char *)base + k->off);
+    for (int i = 0; i < n->n; i++)
+        dst[i] = v[i];
+    *(int *)((char *)base + k->count_off) = n->n;
+}
+
+static void bind_vec3(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                      const char *path)
+{
+    if (expect_seq(b, n, path, "[x, y, z]") != 0)
+        return;
+    if (n->n != 3) {
+        cfg_bind_error(b, n, "%s: expected 3 values [x, y, z], found %d", path, n->n);
+        return;
+    }
+    double v[3];
+    int bad = 0;
+    for (int i = 0; i < 3; i++) {
+        char pp[320];
+        snprintf(pp, sizeof pp, "%s[%d]", path, i);
+        n->e[i].val->bound = 1;
+        if (get_number(b, n->e[i].val, k->dim, &k->range, pp, k->name, 0, &v[i]) != 0)
+            bad = 1;
+    }
+    if (!bad)
+        memcpy((char *)base + k->off, v, sizeof v);
+}
+
+static void bind_enum(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                      const char *path)
+{
+    int cnt = 0;
+    while (k->enum_names[cnt])
+        cnt++;
+    if (n->kind == CFG_SCALAR && !cfg_scalar_is_null(n)) {
+        for (int i = 0; i < cnt; i++)
+            if (cfg_scalar_is(n, k->enum_names[i])) {
+                k->enum_set((char *)base + k->off, k->enum_values[i]);
+                return;
+            }
+        char list[256];
+        list_names(k->enum_names, cnt, list, sizeof list);
+        const char *s = memchr(n->text, '\0', n->len)
+                            ? NULL
+                            : cfg_suggest(n->text, k->enum_names, cnt);
+        if (s)
+            cfg_bind_error(b, n, "%s: unknown value '%.40s' (did you mean '%s'?)", path,
+                           n->text, s);
+        else
+            cfg_bind_error(b, n, "%s: unknown value '%.40s' (expected one of %s)", path,
+                           n->text, list);
+        return;
+    }
+    char what[128], list[256];
+    cfg_node_describe(n, what, sizeof what);
+    list_names(k->enum_names, cnt, list, sizeof list);
+    cfg_bind_error(b, n, "%s: expected one of %s, found %s", path, list, what);
+}
+
+/* ---- maps ------------------------------------------------------------------ */
+static void bind_value(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                       const char *path);
+
+/* Bind map n with table t onto base. path: the map's key path ("" at the
+ * scenario's top); where: how messages name the map. */
+static void bind_map(cfg_binder *b, const cfg_table *t, cfg_node *n, void *base,
+                     const char *path, const char *where)
+{
+    if (n->kind != CFG_MAP) {
+        char what[128];
+        cfg_node_describe(n, what, sizeof what);
+        cfg_bind_error(b, n, "%s: expected a mapping, found %s", path[0] ? path : where, what);
+        return;
+    }
+    for (int i = 0; i < n->n; i++) {
+        const cfg_entry *e = &n->e[i];
+        if (e->dup)
+            continue;
+        if (e->key->kind != CFG_SCALAR) {
+            char what[128];
+            cfg_node_describe(e->key, what, sizeof what);
+            cfg_bind_error(b, e->key, "keys in %s must be names, found %s", where, what);
+            continue;
+        }
+        int known = 0;
+        for (int j = 0; j < t->n && !known; j++)
+            known = cfg_scalar_is(e->key, t->keys[j].name);
+        if (!known) {
+            char msg[1024];
+            if (memchr(e->key->text, '\0', e->key->len))
+                snprintf(msg, sizeof msg, "unknown key with a NUL byte in %s", where);
+            else
+                unknown_key_text(t, e->key->text, where, msg, sizeof msg);
+            cfg_bind_error(b, e->key, "%s", msg);
+        }
+    }
+    for (int j = 0; j < t->n; j++) {
+        const cfg_key *k = &t->keys[j];
+        cfg_entry *e = cfg_map_find(n, k->name);
+        if (!e) {
+            if (k->required)
+                cfg_bind_error(b, n, "missing required key '%s' in %s", k->name, where);
+            continue;
+        }
+        char kp[256];
+        join_path(kp, sizeof kp, path, k->name);
+        e->val->bound = 1;
+        bind_value(b, k, e->val, base, kp);
+    }
+}
+
+static void bind_value(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                       const char *path)
+{
+    void *field = (char *)base + k->off;
+    switch (k->kind) {
+    case K_NUM: {
+        double v;
+        if (get_number(b, n, k->dim, &k->range, path, k->name, 0, &v) == 0)
+            *(double *)field = v;
+        return;
+    }
+    case K_BOOL:
+    case K_TRIBOOL: {
+        int v;
+        if (get_bool(b, n, path, &v) == 0)
+            *(int *)field = v;
+        return;
+    }
+    case K_STR: {
+        const char *s = get_text(b, n, path, k->size);
+        if (!s)
+            return;
+        if (k->required && (cfg_scalar_is_null(n) || s[0] == '\0')) {
+            cfg_bind_error(b, n, "%s: must not be empty", path);
+            return;
+        }
+        snprintf((char *)field, k->size, "%s", cfg_scalar_is_null(n) ? "" : s);
+        return;
+    }
+    case K_ENUM:
+        bind_enum(b, k, n, base, path);
+        return;
+    case K_MAP:
+        bind_map(b, k->sub, n, field, path, path);
+        return;
+    case K_CURVE:
+        bind_curve(b, k, n, (vd_curve *)field, path);
+        return;
+    case K_VEC3:
+        bind_vec3(b, k, n, base, path);
+        return;
+    case K_NUMLIST:
+        bind_numlist(b, k, n, base, path);
+        return;
+    case K_CUSTOM:
+        k->fn(b, k, n, base, path);
+        return;
+    }
+}
+
+/* ---- key macros -------------------------------------------------------------- */
+#define FSIZE(S, F) sizeof(((S *)0)->F)
+#define NUM(S, F, D, R) {.name = #F, .kind = K_NUM, .dim = D, .off = offsetof(S, F), .range = R}
+#define NUMQ(S, F, D, R)                                                                     \
+    {.name = #F, .kind = K_NUM, .dim = D, .off = offsetof(S, F), .range = R, .required = 1}
+#define STR(S, F, REQ)                                                                       \
+    {.name = #F, .kind = K_STR, .off = offsetof(S, F), .size = FSIZE(S, F), .required = REQ}
+#define MAP(NAME, OFF, T) {.name = NAME, .kind = K_MAP, .off = (OFF), .sub = &(T)}
+#define CURVE(S, F, XD, XR, YD, YR, MIN)                                                     \
+    {.name = #F, .kind = K_CURVE, .dim = XD, .off = offsetof(S, F), .range = XR, .ydim = YD, \
+     .yrange = YR, .min_n = MIN, .max_n = VD_MAX_CURVE}
+#define TABLE(ARR) {ARR, (int)(sizeof ARR / sizeof ARR[0])}
+
+#define ANGLE_2PI R_CC(-2 * PI, 2 * PI)
+#define SW_ANGLE R_CC(-4 * PI, 4 * PI) /* steering-wheel angle: +-720 deg */
+#define FRACTION R_CC(0, 1)
+#define SPEED_MAX R_CC(0, 120)        /* 432 km/h */
+#define ENGINE_SPEED R_OC(0, 2000)    /* 19099 rpm */
+#define TIME_T R_CC(0, 1e5)
+#define INERTIA_R R_OC(0, 1e7)
+
+/* ---- vehicle tables ---------------------------------------------------------- */
+typedef vd_tire_params TP;
+static const cfg_key tire_keys[] = {
+    NUM(TP, radius, VD_DIM_LENGTH, R_OC(0, 2)),
+    NUM(TP, width, VD_DIM_LENGTH, R_OC(0, 1)),
+    NUM(TP, fz_nom, VD_DIM_FORCE, R_OC(0, 1e6)),
+    NUM(TP, cz, VD_DIM_STIFFNESS, R_OC(0, 1e8)),
+    NUM(TP, dz, VD_DIM_DAMPING, R_CC(0, 1e6)),
+    NUM(TP, cx, VD_DIM_STIFFNESS, R_OC(0, 1e8)),
+    NUM(TP, dx, VD_DIM_DAMPING, R_CC(0, 1e6)),
+    NUM(TP, cy, VD_DIM_STIFFNESS, R_OC(0, 1e8)),
+    NUM(TP, dy, VD_DIM_DAMPING, R_CC(0, 1e6)),
+    NUM(TP, mu_nom, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(TP, dfx0_1, VD_DIM_NONE, R_OC(0, 1000)),
+    NUM(TP, dfx0_2, VD_DIM_NONE, R_OC(0, 1000)),
+    NUM(TP, sxm_1, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, sxm_2, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, fxm_1, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(TP, fxm_2, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(TP, sxs_1, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, sxs_2, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, fxs_1, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(TP, fxs_2, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(TP, dfy0_1, VD_DIM_PER_ANGLE, R_OC(0, 1000)),
+    NUM(TP, dfy0_2, VD_DIM_PER_ANGLE, R_OC(0, 1000)),
+    NUM(TP, sym_1, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, sym_2, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, fym_1, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(TP, fym_2, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(TP, sys_1, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, sys_2, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, fys_1, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(TP, fys_2, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(TP, ntrail0_1, VD_DIM_NONE, R_CC(0, 1)),
+    NUM(TP, ntrail0_2, VD_DIM_NONE, R_CC(0, 1)),
+    NUM(TP, sy0_1, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, sy0_2, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, sye_1, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, sye_2, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(TP, contact_length, VD_DIM_LENGTH, R_OC(0, 1)),
+    NUM(TP, rolling_resistance, VD_DIM_NONE, R_CC(0, 0.1)),
+    NUM(TP, v_n, VD_DIM_SPEED, R_OC(0, 10)),
+};
+static const cfg_table t_tire = TABLE(tire_keys);
+
+static const cfg_key tire_axle_keys[] = {
+    MAP("front", 0, t_tire),
+    MAP("rear", sizeof(vd_tire_params), t_tire),
+};
+static const cfg_table t_tire_axles = TABLE(tire_axle_keys);
+
+typedef vd_suspension_params SP;
+static const cfg_key susp_keys[] = {
+    NUM(SP, spring_rate, VD_DIM_STIFFNESS, R_CC(0, 1e7)),
+    NUM(SP, damper_bump, VD_DIM_DAMPING, R_CC(0, 1e6)),
+    NUM(SP, damper_rebound, VD_DIM_DAMPING, R_CC(0, 1e6)),
+    NUM(SP, bump_stop_gap, VD_DIM_LENGTH, R_CC(0, 1)),
+    NUM(SP, bump_stop_rate, VD_DIM_STIFFNESS, R_CC(0, 1e8)),
+    NUM(SP, rebound_stop_gap, VD_DIM_LENGTH, R_CC(0, 1)),
+    NUM(SP, rebound_stop_rate, VD_DIM_STIFFNESS, R_CC(0, 1e8)),
+    NUM(SP, anti_roll_bar, VD_DIM_ROTSTIFF, R_CC(0, 1e7)),
+    NUM(SP, roll_center_height, VD_DIM_LENGTH, R_CC(-1, 2)),
+    NUM(SP, unsprung_mass, VD_DIM_MASS, R_OC(0, 1000)),
+    NUM(SP, wheel_inertia, VD_DIM_INERTIA, R_OC(0, 100)),
+};
+static const cfg_table t_susp = TABLE(susp_keys);
+
+static const cfg_key susp_axle_keys[] = {
+    MAP("front", 0, t_susp),
+    MAP("rear", sizeof(vd_suspension_params), t_susp),
+};
+static const cfg_table t_susp_axles = TABLE(susp_axle_keys);
+
+typedef vd_steering_params STP;
+static const cfg_key steering_keys[] = {
+    NUM(STP, ratio, VD_DIM_NONE, R_OC(0, 100)),
+    NUM(STP, ackermann, VD_DIM_NONE, FRACTION),
+    NUM(STP, max_wheel_angle, VD_DIM_ANGLE, R_OC(0, PI / 2)),
+    NUM(STP, column_stiffness, VD_DIM_ROTSTIFF, R_OC(0, 1e7)),
+    NUM(STP, caster_trail, VD_DIM_LENGTH, R_CC(-0.2, 0.2)),
+    NUM(STP, time_constant, VD_DIM_TIME, R_CC(0, 1)),
+};
+static const cfg_table t_steering = TABLE(steering_keys);
+
+typedef vd_engine_params EP;
+static const cfg_key engine_keys[] = {
+    CURVE(EP, full_load, VD_DIM_ANGVEL, R_CC(0, 2000), VD_DIM_TORQUE, R_CC(0, 1e5), 2),
+    CURVE(EP, drag, VD_DIM_ANGVEL, R_CC(0, 2000), VD_DIM_TORQUE, R_CC(-1e5, 0), 2),
+    NUM(EP, idle_speed, VD_DIM_ANGVEL, ENGINE_SPEED),
+    NUM(EP, max_speed, VD_DIM_ANGVEL, ENGINE_SPEED),
+    NUM(EP, inertia, VD_DIM_INERTIA, R_OC(0, 100)),
+};
+static const cfg_table t_engine = TABLE(engine_keys);
+
+typedef vd_converter_params CP;
+static const cfg_key converter_keys[] = {
+    CURVE(CP, k_factor, VD_DIM_NONE, R_CC(0, 100), VD_DIM_NONE, R_OC(0, 1e5), 2),
+    CURVE(CP, torque_ratio, VD_DIM_NONE, R_CC(0, 100), VD_DIM_NONE, R_OC(0, 10), 2),
+    NUM(CP, turbine_inertia, VD_DIM_INERTIA, R_OC(0, 100)),
+};
+static const cfg_table t_converter = TABLE(converter_keys);
+
+typedef vd_gearbox_params GP;
+static const cfg_key gearbox_keys[] = {
+    {.name = "ratios",
+     .kind = K_NUMLIST,
+     .dim = VD_DIM_NONE,
+     .off = offsetof(GP, ratios),
+     .range = R_OC(0, 100),
+     .count_off = offsetof(GP, n_gears),
+     .min_n = 1,
+     .max_n = VD_MAX_GEARS},
+    NUM(GP, final_drive, VD_DIM_NONE, R_OC(0, 100)),
+    NUM(GP, efficiency, VD_DIM_NONE, R_OC(0, 1)),
+    NUM(GP, upshift_speed_full, VD_DIM_ANGVEL, ENGINE_SPEED),
+    NUM(GP, upshift_speed_light, VD_DIM_ANGVEL, ENGINE_SPEED),
+    NUM(GP, downshift_speed, VD_DIM_ANGVEL, ENGINE_SPEED),
+    NUM(GP, shift_time, VD_DIM_TIME, R_CC(0, 10)),
+};
+static const cfg_table t_gearbox = TABLE(gearbox_keys);
+
+static void set_layout(void *f, int v)
+{
+    *(vd_layout *)f = (vd_layout)v;
+}
+static const char *const layout_names[] = {"fwd", "rwd", "awd", NULL};
+static const int layout_values[] = {VD_FWD, VD_RWD, VD_AWD};
+
+typedef vd_powertrain_params PP;
+static const cfg_key powertrain_keys[] = {
+    {.name = "layout",
+     .kind = K_ENUM,
+     .off = offsetof(PP, layout),
+     .enum_names = layout_names,
+     .enum_values = layout_values,
+     .enum_set = set_layout},
+    NUM(PP, front_share, VD_DIM_NONE, FRACTION),
+    MAP("engine", offsetof(PP, engine), t_engine),
+    MAP("converter", offsetof(PP, converter), t_converter),
+    MAP("gearbox", offsetof(PP, gearbox), t_gearbox),
+};
+static const cfg_table t_powertrain = TABLE(powertrain_keys);
+
+typedef vd_brake_params BP;
+static const cfg_key brake_keys[] = {
+    NUM(BP, max_pressure, VD_DIM_PRESSURE, R_OC(0, 1e8)),
+    NUM(BP, max_torque, VD_DIM_TORQUE, R_OC(0, 1e6)),
+    NUM(BP, front_share, VD_DIM_NONE, FRACTION),
+    NUM(BP, time_constant, VD_DIM_TIME, R_CC(0, 10)),
+};
+static const cfg_table t_brakes = TABLE(brake_keys);
+
+typedef vd_abs_params AP;
+static const cfg_key abs_keys[] = {
+    {.name = "enabled", .kind = K_BOOL, .off = offsetof(AP, enabled)},
+    NUM(AP, target_slip, VD_DIM_NONE, R_OO(0, 1)),
+    NUM(AP, kp, VD_DIM_NONE, R_CC(0, 1e6)),
+    NUM(AP, ki, VD_DIM_FREQ, R_CC(0, 1e6)),
+    NUM(AP, min_speed, VD_DIM_SPEED, SPEED_MAX),
+};
+static const cfg_table t_abs = TABLE(abs_keys);
+
+typedef vd_aero_params AEP;
+static const cfg_key aero_keys[] = {
+    NUM(AEP, drag_coefficient, VD_DIM_NONE, R_CC(0, 5)),
+    NUM(AEP, frontal_area, VD_DIM_AREA, R_CC(0, 100)),
+    NUM(AEP, lift_front, VD_DIM_NONE, R_CC(-10, 10)),
+    NUM(AEP, lift_rear, VD_DIM_NONE, R_CC(-10, 10)),
+    NUM(AEP, air_density, VD_DIM_DENSITY, R_OC(0, 10)),
+};
+static const cfg_table t_aero = TABLE(aero_keys);
+
+typedef vd_dimensions DP;
+static const cfg_key dims_keys[] = {
+    NUM(DP, length, VD_DIM_LENGTH, R_OC(0, 50)),
+    NUM(DP, width, VD_DIM_LENGTH, R_OC(0, 10)),
+    NUM(DP, front_overhang, VD_DIM_LENGTH, R_CC(0, 10)),
+    NUM(DP, rear_overhang, VD_DIM_LENGTH, R_CC(0, 10)),
+};
+static const cfg_table t_dims = TABLE(dims_keys);
+
+typedef vd_inertia_params IP;
+static const cfg_key inertia_keys[] = {
+    NUM(IP, roll, VD_DIM_INERTIA, INERTIA_R),
+    NUM(IP, pitch, VD_DIM_INERTIA, INERTIA_R),
+    NUM(IP, yaw, VD_DIM_INERTIA, INERTIA_R),
+    NUM(IP, xz, VD_DIM_INERTIA, R_CC(-1e7, 1e7)),
+};
+static const cfg_table t_inertia = TABLE(inertia_keys);
+
+typedef vd_vehicle_params VP;
+static const cfg_key vehicle_keys[] = {
+    STR(VP, name, 1),
+    STR(VP, description, 0),
+    NUMQ(VP, mass, VD_DIM_MASS, R_OC(0, 1e5)),
+    NUMQ(VP, cg_height, VD_DIM_LENGTH, R_OC(0, 5)),
+    NUMQ(VP, wheelbase, VD_DIM_LENGTH, R_OC(0.5, 20)),
+    NUMQ(VP, cg_to_front_axle, VD_DIM_LENGTH, R_OC(0, 20)),
+    NUMQ(VP, track_front, VD_DIM_LENGTH, R_OC(0, 5)),
+    NUMQ(VP, track_rear, VD_DIM_LENGTH, R_OC(0, 5)),
+    MAP("inertia", offsetof(VP, inertia), t_inertia),
+    MAP("dimensions", offsetof(VP, dimensions), t_dims),
+    MAP("suspension", offsetof(VP, suspension), t_susp_axles),
+    MAP("tires", offsetof(VP, tire), t_tire_axles),
+    MAP("steering", offsetof(VP, steering), t_steering),
+    MAP("powertrain", offsetof(VP, powertrain), t_powertrain),
+    MAP("brakes", offsetof(VP, brakes), t_brakes),
+    MAP("abs", offsetof(VP, abs), t_abs),
+    MAP("aero", offsetof(VP, aero), t_aero),
+};
+const cfg_table cfg_vehicle_table = TABLE(vehicle_keys);
+
+/* ---- scenario: custom keys ------------------------------------------------------- */
+static void bind_man_type(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                          const char *path)
+{
+    (void)k;
+    vd_maneuver_params *m = base;
+    const char *names[8];
+    int nn = 0;
+    for (int t = VD_MAN_OPEN_LOOP; t <= VD_MAN_STEADY_CIRCLE && nn < 8; t++) {
+        const char *s = vd_maneuver_type_name((vd_maneuver_type)t);
+        if (s)
+            names[nn++] = s;
+    }
+    char list[256];
+    list_names(names, nn, list, sizeof list);
+    if (n->kind != CFG_SCALAR || cfg_scalar_is_null(n) || memchr(n->text, '\0', n->len)) {
+        char what[128];
+        cfg_node_describe(n, what, sizeof what);
+        cfg_bind_error(b, n, "%s: expected one of %s, found %s", path, list, what);
+        return;
+    }
+    int t = vd_maneuver_type_from_name(n->text);
+    if (t < 0) {
+        const char *s = cfg_suggest(n->text, names, nn);
+        if (s)
+            cfg_bind_error(b, n, "%s: unknown maneuver type '%.40s' (did you mean '%s'?)",
+                           path, n->text, s);
+        else
+            cfg_bind_error(b, n, "%s: unknown maneuver type '%.40s' (expected one of %s)",
+                           path, n->text, list);
+        return;
+    }
+    m->type = (vd_maneuver_type)t;
+    b->man_type = (vd_maneuver_type)t;
+    b->man_type_ok = 1;
+}
+
+static void bind_vehicle_path(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                              const char *path)
+{
+    (void)k;
+    vd_scenario *sc = base;
+    const char *s = get_text(b, n, path, sizeof sc->vehicle_path);
+    if (!s)
+        return;
+    if (cfg_scalar_is_null(n) || s[0] == '\0') {
+        cfg_bind_error(b, n, "%s: expected the path of a vehicle file, found no value", path);
+        return;
+    }
+    if (cfg_path_resolve(b->scenario_path ? b->scenario_path : "", s, n->ov >= 0,
+                         sc->vehicle_path, sizeof sc->vehicle_path) != 0) {
+        cfg_bind_error(b, n, "%s: path too long", path);
+        sc->vehicle_path[0] = '\0';
+        return;
+    }
+    b->vehicle_node = n;
+    b->vehicle_from_ov = n->ov >= 0;
+}
+
+/* Friction zone as written: mu sets both sides. */
+typedef struct zone_in {
+    double from, to, mu_left, mu_right, mu;
+} zone_in;
+
+static const cfg_key zone_keys[] = {
+    NUMQ(zone_in, from, VD_DIM_LENGTH, R_CC(-1e6, 1e6)),
+    NUMQ(zone_in, to, VD_DIM_LENGTH, R_CC(-1e6, 1e6)),
+    NUM(zone_in, mu_left, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(zone_in, mu_right, VD_DIM_NONE, R_OC(0, 3)),
+    NUM(zone_in, mu, VD_DIM_NONE, R_OC(0, 3)),
+};
+static const cfg_table t_zone = TABLE(zone_keys);
+
+static void bind_zones(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                       const char *path)
+{
+    (void)k;
+    vd_road_params *r = base;
+    if (expect_seq(b, n, path, "of zones {from, to, mu} or {from, to, mu_left, mu_right}") !=
+        0)
+        return;
+    if (n->n > VD_MAX_ZONES) {
+        cfg_bind_error(b, n, "%s: too many zones (%d; at most %d)", path, n->n, VD_MAX_ZONES);
+        return;
+    }
+    vd_friction_zone z[VD_MAX_ZONES];
+    int bad = 0;
+    for (int i = 0; i < n->n; i++) {
+        cfg_node *zn = n->e[i].val;
+        zn->bound = 1;
+        char zp[300];
+        snprintf(zp, sizeof zp, "%s[%d]", path, i);
+        zone_in in = {NAN, NAN, NAN, NAN, NAN};
+        int before = b->errors;
+        bind_map(b, &t_zone, zn, &in, zp, zp);
+        if (b->errors != before || zn->kind != CFG_MAP) {
+            bad = 1;
+            continue;
+        }
+        const cfg_entry *emu = cfg_map_find(zn, "mu");
+        const cfg_entry *el = cfg_map_find(zn, "mu_left");
+        const cfg_entry *er = cfg_map_find(zn, "mu_right");
+        if (emu && (el || er)) {
+            cfg_bind_error(b, emu->key,
+                           "%s: give either mu (both sides) or mu_left and mu_right, not both",
+                           zp);
+            bad = 1;
+            continue;
+        }
+        if (!emu && !(el && er)) {
+            cfg_bind_error(b, zn, "%s: missing %s (or give mu for both sides)", zp,
+                           el   ? "mu_right"
+                           : er ? "mu_left"
+                                : "mu");
+            bad = 1;
+            continue;
+        }
+        z[i].from = in.from;
+        z[i].to = in.to;
+        z[i].mu_left = emu ? in.mu : in.mu_left;
+        z[i].mu_right = emu ? in.mu : in.mu_right;
+        if (!(in.to > in.from)) {
+            const cfg_entry *eto = cfg_map_find(zn, "to");
+            cfg_bind_error(b, eto ? eto->val : zn,
+                           "%s.to: must be greater than from (got from %.6g m, to %.6g m)", zp,
+                           in.from, in.to);
+            bad = 1;
+            continue;
+        }
+        for (int j = 0; j < i && !bad; j++)
+            if (z[i].from < z[j].to && z[j].from < z[i].to) {
+                cfg_bind_error(b, zn, "%s: overlaps %s[%d] (%.6g..%.6g m)", zp, path, j,
+                               z[j].from, z[j].to);
+                bad = 1;
+            }
+    }
+    if (bad)
+        return;
+    r->n_zones = n->n;
+    memcpy(r->zones, z, (size_t)n->n * sizeof z[0]);
+}
+
+static void bind_criteria(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                          const char *path)
+{
+    (void)k;
+    vd_scenario *sc = base;
+    char what[128];
+    if (n->kind != CFG_MAP) {
+        cfg_node_describe(n, what, sizeof what);
+        cfg_bind_error(b, n, "%s: expected a mapping KPI: {min: X, max: Y}, found %s", path,
+                       what);
+        return;
+    }
+    const char *kpis[VD_MAX_CRITERIA * 2];
+    int nk = 0;
+    char tname[64] = "";
+    if (b->man_type_ok) {
+        nk = vd_maneuver_kpi_names(b->man_type, kpis, (int)(sizeof kpis / sizeof kpis[0]));
+        if (nk < 0)
+            nk = 0;
+        if (nk > (int)(sizeof kpis / sizeof kpis[0]))
+            nk = (int)(sizeof kpis / sizeof kpis[0]);
+        const char *tn = vd_maneuver_type_name(b->man_type);
+        snprintf(tname, sizeof tname, "%s", tn ? tn : "this");
+    }
+    sc->n_criteria = 0;
+    int count = 0;
+    for (int i = 0; i < n->n; i++) {
+        cfg_entry *e = &n->e[i];
+        if (e->dup)
+            continue;
+        e->val->bound = 1;
+        if (e->key->kind != CFG_SCALAR || memchr(e->key->text, '\0', e->key->len)) {
+            cfg_node_describe(e->key, what, sizeof what);
+            cfg_bind_error(b, e->key, "%s: KPI names must be plain names, found %s", path,
+                           what);
+            continue;
+        }
+        const char *name = e->key->text;
+        char cp[256];
+        snprintf(cp, sizeof cp, "%s.%.120s", path, name);
+        int ok = 1;
+        if (e->key->len >= sizeof sc->criteria[0].kpi) {
+            cfg_bind_error(b, e->key, "%s: KPI name too long", path);
+            ok = 0;
+        } else if (b->man_type_ok) {
+            int found = 0;
+            for (int j = 0; j < nk && !found; j++)
+                found = strcmp(kpis[j], name) == 0;
+            if (!found) {
+                const char *s = cfg_suggest(name, kpis, nk);
+                char list[700];
+                list_names(kpis, nk, list, sizeof list);
+                if (s)
+                    cfg_bind_error(b, e->key,
+                                   "%s: unknown KPI '%.80s' for a %s maneuver (did you mean "
+                                   "'%s'?)",
+                                   path, name, tname, s);
+                else
+                    cfg_bind_error(b, e->key,
+                                   "%s: unknown KPI '%.80s' for a %s maneuver (it computes: "
+                                   "%s)",
+                                   path, name, tname, nk ? list : "no KPIs");
+                ok = 0;
+            }
+        }
+        cfg_node *v = e->val;
+        if (v->kind != CFG_MAP) {
+            cfg_node_describe(v, what, sizeof what);
+            cfg_bind_error(b, v, "%s: expected a mapping {min: X, max: Y}, found %s", cp, what);
+            continue;
+        }
+        vd_criterion c;
+        memset(&c, 0, sizeof c);
+        for (int j = 0; j < v->n; j++) {
+            cfg_entry *f = &v->e[j];
+            if (f->dup)
+                continue;
+            int is_min = cfg_scalar_is(f->key, "min"), is_max = cfg_scalar_is(f->key, "max");
+            if (!is_min && !is_max) {
+                char kw[128];
+                cfg_node_describe(f->key, kw, sizeof kw);
+                cfg_bind_error(b, f->key, "unknown key %s in %s (valid keys: min, max)", kw,
+                               cp);
+                ok = 0;
+                continue;
+            }
+            f->val->bound = 1;
+            char fp[300];
+            snprintf(fp, sizeof fp, "%s.%s", cp, is_min ? "min" : "max");
+            double x;
+            if (get_number(b, f->val, VD_DIM_NONE, NULL, fp, is_min ? "min" : "max", 1, &x) !=
+                0) {
+                ok = 0;
+                continue;
+            }
+            if (is_min) {
+                c.has_min = 1;
+                c.min = x;
+            } else {
+                c.has_max = 1;
+                c.max = x;
+            }
+        }
+        if (!ok)
+            continue;
+        if (!c.has_min && !c.has_max) {
+            cfg_bind_error(b, v, "%s: give min, max or both", cp);
+            continue;
+        }
+        if (c.has_min && c.has_max && !(c.min <= c.max)) {
+            cfg_bind_error(b, v, "%s: min %.6g is greater than max %.6g", cp, c.min, c.max);
+            continue;
+        }
+        if (count >= VD_MAX_CRITERIA) {
+            cfg_bind_error(b, e->key, "%s: too many criteria (at most %d)", path,
+                           VD_MAX_CRITERIA);
+            continue;
+        }
+        snprintf(c.kpi, sizeof c.kpi, "%s", name);
+        c.line = e->key->ov >= 0 ? 0 : e->key->line;
+        c.col = e->key->ov >= 0 ? 0 : e->key->col;
+        sc->criteria[count++] = c;
+    }
+    sc->n_criteria = count;
+}
+
+/* ---- scenario tables ------------------------------------------------------------ */
+typedef vd_maneuver_params MP;
+static const cfg_key maneuver_keys[] = {
+    {.name = "type", .kind = K_CUSTOM, .required = 1, .fn = bind_man_type},
+    NUM(MP, initial_speed, VD_DIM_SPEED, SPEED_MAX),
+    {.name = "abs", .kind = K_TRIBOOL, .off = offsetof(MP, abs)},
+    NUM(MP, brake_start, VD_DIM_TIME, TIME_T),
+    NUM(MP, brake_pedal, VD_DIM_NONE, FRACTION),
+    NUM(MP, brake_ramp, VD_DIM_TIME, R_CC(0, 100)),
+    NUM(MP, throttle, VD_DIM_NONE, FRACTION),
+    NUM(MP, steer_start, VD_DIM_TIME, TIME_T),
+    NUM(MP, steer_amplitude, VD_DIM_ANGLE, SW_ANGLE),
+    NUM(MP, steer_ramp, VD_DIM_TIME, R_CC(0, 100)),
+    NUM(MP, radius, VD_DIM_LENGTH, R_OC(0, 1e4)),
+    {.name = "speeds",
+     .kind = K_NUMLIST,
+     .dim = VD_DIM_SPEED,
+     .off = offsetof(MP, speeds),
+     .range = SPEED_MAX,
+     .count_off = offsetof(MP, n_speeds),
+     .min_n = 1,
+     .max_n = VD_MAX_SPEEDS},
+    NUM(MP, hold_time, VD_DIM_TIME, R_OC(0, 1e4)),
+    CURVE(MP, steering, VD_DIM_TIME, TIME_T, VD_DIM_ANGLE, SW_ANGLE, 1),
+    CURVE(MP, throttle_table, VD_DIM_TIME, TIME_T, VD_DIM_NONE, FRACTION, 1),
+    CURVE(MP, brake_table, VD_DIM_TIME, TIME_T, VD_DIM_NONE, FRACTION, 1),
+};
+static const cfg_table t_maneuver = TABLE(maneuver_keys);
+
+typedef vd_road_params RP;
+static const cfg_key road_keys[] = {
+    NUM(RP, mu, VD_DIM_NONE, R_OC(0, 3)),
+    {.name = "friction_zones", .kind = K_CUSTOM, .fn = bind_zones},
+};
+static const cfg_table t_road = TABLE(road_keys);
+
+static void set_format(void *f, int v)
+{
+    *(vd_format *)f = (vd_format)v;
+}
+static const char *const format_names[] = {"csv", "csv.gz", NULL};
+static const int format_values[] = {VD_FMT_CSV, VD_FMT_CSV_GZ};
+
+typedef vd_sim_params SIM;
+static const cfg_key sim_keys[] = {
+    NUM(SIM, dt, VD_DIM_TIME, R_CC(1e-4, 2e-3)),
+    NUM(SIM, duration, VD_DIM_TIME, R_OC(0, 1e5)),
+    NUM(SIM, output_rate, VD_DIM_FREQ, R_OC(0, 1e4)),
+    {.name = "format",
+     .kind = K_ENUM,
+     .off = offsetof(SIM, format),
+     .enum_names = format_names,
+     .enum_values = format_values,
+     .enum_set = set_format},
+};
+static const cfg_table t_sim = TABLE(sim_keys);
+
+typedef vd_external_params XP;
+static const cfg_key external_keys[] = {
+    {.name = "force",
+     .kind = K_VEC3,
+     .dim = VD_DIM_FORCE,
+     .off = offsetof(XP, force),
+     .range = R_CC(-1e7, 1e7)},
+    {.name = "moment",
+     .kind = K_VEC3,
+     .dim = VD_DIM_TORQUE,
+     .off = offsetof(XP, moment),
+     .range = R_CC(-1e7, 1e7)},
+    NUM(XP, start, VD_DIM_TIME, TIME_T),
+    NUM(XP, end, VD_DIM_TIME, TIME_T),
+};
+static const cfg_table t_external = TABLE(external_keys);
+
+typedef vd_scenario SC;
+static const cfg_key scenario_keys[] = {
+    STR(SC, name, 1),
+    STR(SC, description, 0),
+    {.name = "vehicle", .kind = K_CUSTOM, .required = 1, .fn = bind_vehicle_path},
+    MAP("maneuver", offsetof(SC, maneuver), t_maneuver),
+    MAP("road", offsetof(SC, road), t_road),
+    MAP("simulation", offsetof(SC, simulation), t_sim),
+    MAP("external", offsetof(SC, external), t_external),
+    {.name = "criteria", .kind = K_CUSTOM, .fn = bind_criteria},
+    NUM(SC, max_sideslip, VD_DIM_ANGLE, R_OC(0, PI)),
+};
+const cfg_table cfg_scenario_table = TABLE(scenario_keys);
+
+/* ---- entry points ------------------------------------------------------------ */
+void cfg_bind_vehicle(cfg_binder *b, cfg_node *root, vd_vehicle_params *veh)
+{
+    bind_map(b, &cfg_vehicle_table, root, veh, "vehicle", "vehicle");
+}
+
+void cfg_bind_scenario(cfg_binder *b, cfg_node *root, vd_scenario *sc)
+{
+    b->man_type_ok = 0;
+    bind_map(b, &cfg_scenario_table, root, sc, "", "scenario");
+    if (root->kind != CFG_MAP)
+        return;
+    /* maneuver is required: without it the maneuver map was never bound */
+    const cfg_entry *ex = cfg_map_find(root, "external");
+    if (ex && ex->val->kind == CFG_MAP && !(sc->external.end >= sc->external.start)) {
+        const cfg_entry *ee = cfg_map_find(ex->val, "end");
+        const cfg_entry *es = cfg_map_find(ex->val, "start");
+        cfg_bind_error(b, ee ? ee->val : es ? es->val : ex->val,
+                       "external.end: must not be before external.start (got start %.6g s, "
+                       "end %.6g s)",
+                       sc->external.start, sc->external.end);
+    }
+}
+
+/* ---- --set paths ------------------------------------------------------------ */
+static const cfg_key *table_find(const cfg_table *t, const char *name)
+{
+    for (int i = 0; i < t->n; i++)
+        if (strcmp(t->keys[i].name, name) == 0)
+            return &t->keys[i];
+    return NULL;
+}
+
+static const char *kind_text(const cfg_key *k)
+{
+    switch (k->kind) {
+    case K_NUM:
+        return "a number";
+    case K_BOOL:
+    case K_TRIBOOL:
+        return "true or false";
+    case K_STR:
+        return "text";
+    case K_ENUM:
+        return "a name";
+    case K_CURVE:
+        return "a list of [x, y] points";
+    case K_VEC3:
+        return "a list [x, y, z]";
+    case K_NUMLIST:
+        return "a list of numbers";
+    case K_MAP:
+        return "a mapping";
+    case K_CUSTOM:
+        break;
+    }
+    return "a value";
+}
+
+int cfg_schema_check_path(const cfg_table *t, const char *prefix, char *const *comp, int n,
+                          char *why, size_t wn)
+{
+    char where[256];
+    snprintf(where, sizeof where, "%s", prefix[0] ? prefix : "scenario");
+    char sofar[256];
+    snprintf(sofar, sizeof sofar, "%s", prefix);
+    for (int i = 0; i < n; i++) {
+        const cfg_key *k = table_find(t, comp[i]);
+        if (!k) {
+            unknown_key_text(t, comp[i], where, why, wn);
+            return -1;
+        }
+        char next[256];
+        join_path(next, sizeof next, sofar, comp[i]);
+        snprintf(sofar, sizeof sofar, "%s", next);
+        if (i == n - 1)
+            return 0;
+        if (k->kind == K_MAP) {
+            t = k->sub;
+            snprintf(where, sizeof where, "%s", sofar);
+            continue;
+        }
+        if (k->kind == K_CUSTOM && k->fn == bind_criteria) {
+            /* criteria.KPI[.min|.max]: the KPI name is checked when binding,
+             * where the maneuver type is known */
+            if (n - i - 1 > 2) {
+                snprintf(why, wn, "%s.%s has only the keys min and max", sofar, comp[i + 1]);
+                return -1;
+            }
+            if (n - i - 1 == 2 && strcmp(comp[i + 2], "min") != 0 &&
+                strcmp(comp[i + 2], "max") != 0) {
+                const char *mm[] = {"min", "max"};
+                const char *s = cfg_suggest(comp[i + 2], mm, 2);
+                if (s)
+                    snprintf(why, wn, "unknown key '%s' in %s.%s (did you mean '%s'?)",
+                             comp[i + 2], sofar, comp[i + 1], s);
+                else
+                    snprintf(why, wn, "unknown key '%s' in %s.%s (valid keys: min, max)",
+                             comp[i + 2], sofar, comp[i + 1]);
+                return -1;
+            }
+            return 0;
+        }
+        snprintf(why, wn, "%s takes %s and has no key '%s'", sofar, kind_text(k), comp[i + 1]);
+        return -1;
+    }
+    snprintf(why, wn, "empty path");
+    return -1;
+}

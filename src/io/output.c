@@ -1,0 +1,365 @@
+/* vdtest — files: trace writer (CSV / gzip CSV), atomic whole-file writes,
+ * mkdir -p.
+ *
+ * Every file is written as "PATH.tmp.PID", fsync'ed, renamed onto PATH and
+ * the directory fsync'ed, so a crash or error never leaves a half file under
+ * the final name. Every error message is prefixed with the path concerned. */
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include "vdtest/io.h"
+
+/* ---- helpers ----------------------------------------------------------------- */
+
+static vd_status tmp_name(char *buf, size_t n, const char *path, vd_error *err)
+{
+    int w = snprintf(buf, n, "%s.tmp.%ld", path, (long)getpid());
+    if (w < 0 || (size_t)w >= n)
+        return vd_error_set(err, VD_ERR_IO, path, 0, 0, "path too long");
+    return VD_OK;
+}
+
+/* write all of data to fd, retrying short writes and EINTR */
+static int write_all(int fd, const char *data, size_t n)
+{
+    while (n > 0) {
+        ssize_t w = write(fd, data, n);
+        if (w < 0) {
+            if (errno == EINTR)
+                continue;
+            return -1;
+        }
+        data += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+/* fsync the directory holding path so the rename itself is durable.
+ * Failure to open the directory for reading is not fatal (some file systems
+ * refuse); a failing fsync is. */
+static int fsync_parent(const char *path)
+{
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    if (!slash) {
+        strcpy(dir, ".");
+    } else if (slash == path) {
+        strcpy(dir, "/");
+    } else {
+        size_t len = (size_t)(slash - path);
+        if (len >= sizeof dir)
+            return 0;
+        memcpy(dir, path, len);
+        dir[len] = '\0';
+    }
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0)
+        return 0;
+    int rc = fsync(fd);
+    int e = errno;
+    close(fd);
+    if (rc != 0 && (e == EINVAL || e == EROFS || e == ENOTSUP))
+        rc = 0; /* directory fsync not supported here */
+    errno = e;
+    return rc;
+}
+
+/* ---- whole files ------------------------------------------------------------- */
+
+vd_status vd_write_file_atomic(const char *path, const void *data, size_t n, vd_error *err)
+{
+    char tmp[4096];
+    vd_status st = tmp_name(tmp, sizeof tmp, path, err);
+    if (st != VD_OK)
+        return st;
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0)
+        return vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot create %s: %s", tmp,
+                            strerror(errno));
+    const char *what = "write";
+    if (write_all(fd, data, n) != 0)
+        goto fail;
+    what = "fsync";
+    if (fsync(fd) != 0)
+        goto fail;
+    what = "close";
+    if (close(fd) != 0) {
+        fd = -1;
+        goto fail;
+    }
+    fd = -1;
+    what = "rename";
+    if (rename(tmp, path) != 0)
+        goto fail;
+    what = "fsync of the directory";
+    if (fsync_parent(path) != 0)
+        return vd_error_set(err, VD_ERR_IO, path, 0, 0, "%s: %s", what, strerror(errno));
+    return VD_OK;
+fail:;
+    int e = errno;
+    if (fd >= 0)
+        close(fd);
+    unlink(tmp);
+    return vd_error_set(err, VD_ERR_IO, path, 0, 0, "%s failed: %s", what, strerror(e));
+}
+
+vd_status vd_mkdir_p(const char *dir, vd_error *err)
+{
+    char buf[4096];
+    size_t len = strlen(dir);
+    if (len == 0)
+        return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "empty directory name");
+    if (len >= sizeof buf)
+        return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "path too long");
+    memcpy(buf, dir, len + 1);
+    /* create each prefix ending before a '/', then the whole path */
+    for (size_t i = 1; i <= len; i++) {
+        if (buf[i] != '/' && buf[i] != '\0')
+            continue;
+        if (buf[i - 1] == '/')
+            continue; /* "a//b" or trailing '/' */
+        char c = buf[i];
+        buf[i] = '\0';
+        if (mkdir(buf, 0777) != 0) {
+            int e = errno;
+            struct stat sb;
+            if (e != EEXIST || stat(buf, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+                if (e == EEXIST)
+                    e = ENOTDIR;
+                return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "cannot create directory %s: %s",
+                                    buf, strerror(e));
+            }
+        }
+        buf[i] = c;
+    }
+    return VD_OK;
+}
+
+/* ---- trace --------------------------------------------------------------------- */
+
+/* Rows are formatted into buf and handed to write(2) / gzwrite() in chunks of
+ * about TRACE_CHUNK bytes: gzip level 1 on large chunks keeps compression a
+ * small share of a run (see the io_trace_cost test for the figures). */
+#define TRACE_CHUNK (256 * 1024)
+#ifndef TRACE_GZ_MODE /* overridable for measurements only */
+#define TRACE_GZ_MODE "wb1"
+#endif
+
+struct vd_trace {
+    char *path;     /* final name */
+    char *tmp;      /* PATH.tmp.PID */
+    vd_format fmt;
+    int ncols;
+    int fd;         /* the temporary file (kept open for fsync) */
+    gzFile gz;      /* on a dup of fd, gz only */
+    char *buf;
+    size_t len;     /* bytes pending in buf */
+    size_t cap;
+    size_t row_max; /* worst-case bytes of one row */
+    int failed;     /* sticky: a write failed, the trace can only be aborted */
+};
+
+static vd_status trace_flush(vd_trace *t, vd_error *err)
+{
+    if (t->failed)
+        return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "an earlier write failed");
+    if (t->len == 0)
+        return VD_OK;
+    if (t->gz) {
+        /* gzwrite takes unsigned; chunks are far below UINT_MAX */
+        int w = gzwrite(t->gz, t->buf, (unsigned)t->len);
+        if (w <= 0 || (size_t)w != t->len) {
+            int zerr;
+            const char *msg = gzerror(t->gz, &zerr);
+            t->failed = 1;
+            return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "gzwrite failed: %s",
+                                zerr == Z_ERRNO ? strerror(errno) : msg);
+        }
+    } else if (write_all(t->fd, t->buf, t->len) != 0) {
+        t->failed = 1;
+        return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "write failed: %s", strerror(errno));
+    }
+    t->len = 0;
+    return VD_OK;
+}
+
+/* one CSV field, quoted when it holds a comma, quote or line break */
+static void put_field(vd_trace *t, const char *s)
+{
+    if (!s)
+        s = "";
+    if (strpbrk(s, ",\"\r\n")) {
+        t->buf[t->len++] = '"';
+        for (; *s; s++) {
+            if (*s == '"')
+                t->buf[t->len++] = '"';
+            t->buf[t->len++] = *s;
+        }
+        t->buf[t->len++] = '"';
+    } else {
+        size_t n = strlen(s);
+        memcpy(t->buf + t->len, s, n);
+        t->len += n;
+    }
+}
+
+static void trace_free(vd_trace *t)
+{
+    free(t->buf);
+    free(t->tmp);
+    free(t->path);
+    free(t);
+}
+
+vd_status vd_trace_open(vd_trace **out, const char *path, vd_format fmt, int ncols,
+                        const char *const *names, const char *const *units, vd_error *err)
+{
+    *out = NULL;
+    if (ncols <= 0 || !names)
+        return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "trace needs at least one column");
+    vd_trace *t = calloc(1, sizeof *t);
+    if (!t)
+        return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+    t->fd = -1;
+    t->fmt = fmt;
+    t->ncols = ncols;
+    /* header size: every name/unit fully quoted in the worst case */
+    size_t header = 2;
+    for (int i = 0; i < ncols; i++) {
+        header += 2 * strlen(names[i] ? names[i] : "") + 3;
+        header += 2 * strlen(units && units[i] ? units[i] : "") + 3;
+    }
+    t->row_max = (size_t)ncols * 25 + 1; /* 24 bytes per value + separator */
+    t->cap = TRACE_CHUNK + t->row_max;
+    if (t->cap < header)
+        t->cap = header;
+    size_t plen = strlen(path);
+    t->path = malloc(plen + 1);
+    t->tmp = malloc(plen + 32);
+    t->buf = malloc(t->cap);
+    if (!t->path || !t->tmp || !t->buf) {
+        trace_free(t);
+        return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+    }
+    memcpy(t->path, path, plen + 1);
+    vd_status st = tmp_name(t->tmp, plen + 32, path, err);
+    if (st != VD_OK) {
+        trace_free(t);
+        return st;
+    }
+    t->fd = open(t->tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (t->fd < 0) {
+        st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot create %s: %s", t->tmp,
+                          strerror(errno));
+        trace_free(t);
+        return st;
+    }
+    if (fmt == VD_FMT_CSV_GZ) {
+        int fd2 = dup(t->fd);
+        if (fd2 < 0 || !(t->gz = gzdopen(fd2, TRACE_GZ_MODE)) ||
+            gzbuffer(t->gz, TRACE_CHUNK) != 0) {
+            int e = errno;
+            if (fd2 >= 0 && !t->gz)
+                close(fd2);
+            st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot start gzip stream: %s",
+                              fd2 < 0 ? strerror(e) : "zlib out of memory");
+            vd_trace_abort(t);
+            return st;
+        }
+    }
+    for (int i = 0; i < ncols; i++) {
+        if (i)
+            t->buf[t->len++] = ',';
+        put_field(t, names[i]);
+    }
+    t->buf[t->len++] = '\n';
+    for (int i = 0; i < ncols; i++) {
+        if (i)
+            t->buf[t->len++] = ',';
+        put_field(t, units ? units[i] : NULL);
+    }
+    t->buf[t->len++] = '\n';
+    if (t->len + t->row_max > TRACE_CHUNK && (st = trace_flush(t, err)) != VD_OK) {
+        vd_trace_abort(t);
+        return st;
+    }
+    *out = t;
+    return VD_OK;
+}
+
+vd_status vd_trace_row(vd_trace *t, const double *vals, vd_error *err)
+{
+    if (t->failed)
+        return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "an earlier write failed");
+    char *p = t->buf + t->len;
+    for (int i = 0; i < t->ncols; i++) {
+        p += vd_fmt_double(p, vals[i]);
+        *p++ = ',';
+    }
+    p[-1] = '\n';
+    t->len = (size_t)(p - t->buf);
+    if (t->len + t->row_max > TRACE_CHUNK)
+        return trace_flush(t, err);
+    return VD_OK;
+}
+
+vd_status vd_trace_commit(vd_trace *t, vd_error *err)
+{
+    vd_status st = trace_flush(t, err);
+    if (st != VD_OK) {
+        vd_trace_abort(t);
+        return st;
+    }
+    if (t->gz) {
+        int rc = gzclose_w(t->gz); /* flushes the deflate stream, closes the dup */
+        t->gz = NULL;
+        if (rc != Z_OK) {
+            st = vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "gzclose failed: %s",
+                              rc == Z_ERRNO ? strerror(errno) : zError(rc));
+            vd_trace_abort(t);
+            return st;
+        }
+    }
+    const char *what = "fsync";
+    if (fsync(t->fd) != 0)
+        goto fail;
+    what = "close";
+    int rc = close(t->fd);
+    t->fd = -1;
+    if (rc != 0)
+        goto fail;
+    what = "rename";
+    if (rename(t->tmp, t->path) != 0)
+        goto fail;
+    what = "fsync of the directory";
+    if (fsync_parent(t->path) != 0) {
+        st = vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "%s: %s", what, strerror(errno));
+        trace_free(t);
+        return st;
+    }
+    trace_free(t);
+    return VD_OK;
+fail:
+    st = vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "%s failed: %s", what, strerror(errno));
+    vd_trace_abort(t);
+    return st;
+}
+
+void vd_trace_abort(vd_trace *t)
+{
+    if (!t)
+        return;
+    if (t->gz)
+        gzclose_w(t->gz); /* result irrelevant: the file is removed */
+    if (t->fd >= 0)
+        close(t->fd);
+    unlink(t->tmp);
+    trace_free(t);
+}

@@ -1,0 +1,82 @@
+/* vdtest — entry point: one table of subcommands, dispatch, global help and
+ * --version. Each subcommand lives in src/cli/ and parses its own options. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "vdtest/version.h"
+
+static const struct command {
+    const char *name;
+    int (*fn)(int argc, char **argv);
+    const char *summary;
+} commands[] = {
+    {"run", vd_cmd_run, "run a scenario: trace + summary.json + verdict"},
+    {"validate", vd_cmd_validate, "check vehicle and scenario files without running"},
+    {"signals", vd_cmd_signals, "list the signals a trace carries, with units"},
+    {"bench", vd_cmd_bench, "measure the real-time factor of the full model"},
+};
+#define N_COMMANDS (sizeof commands / sizeof commands[0])
+
+static void usage(FILE *f)
+{
+    fputs("usage: vdtest COMMAND [OPTIONS] [ARGS]\n"
+          "       vdtest --help | --version | help COMMAND\n"
+          "\n"
+          "Virtual test drives of a full-car vehicle-dynamics model: reads a vehicle\n"
+          "and a scenario (YAML), writes a trace and a summary with a verdict.\n"
+          "\n"
+          "Commands:\n",
+          f);
+    for (size_t i = 0; i < N_COMMANDS; i++)
+        fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fputs("\n"
+          "Exit codes: 0 pass, 1 verdict fail, 2 bad input or usage,\n"
+          "            3 internal error or the simulation diverged.\n"
+          "Run 'vdtest COMMAND --help' for a command's options.\n",
+          f);
+}
+
+static const struct command *find(const char *name)
+{
+    for (size_t i = 0; i < N_COMMANDS; i++)
+        if (strcmp(commands[i].name, name) == 0)
+            return &commands[i];
+    return NULL;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return VD_EXIT_USAGE;
+    }
+    const char *a = argv[1];
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0 ||
+        (strcmp(a, "help") == 0 && argc == 2)) {
+        usage(stdout);
+        return VD_EXIT_PASS;
+    }
+    if (strcmp(a, "--version") == 0) {
+        printf("vdtest %s (git %s, %s)\n", vd_version(), vd_git_hash(), vd_build_compiler());
+        return VD_EXIT_PASS;
+    }
+    if (strcmp(a, "help") == 0) {
+        const struct command *c = find(argv[2]);
+        if (!c || argc > 3) {
+            fprintf(stderr, "vdtest help: unknown command '%s'\n", argv[2]);
+            usage(stderr);
+            return VD_EXIT_USAGE;
+        }
+        char help[] = "--help";
+        char *hv[] = {argv[2], help, NULL};
+        return c->fn(2, hv);
+    }
+    const struct command *c = find(a);
+    if (!c) {
+        fprintf(stderr, "vdtest: unknown %s '%s'\n", a[0] == '-' ? "option" : "command", a);
+        usage(stderr);
+        return VD_EXIT_USAGE;
+    }
+    return c->fn(argc - 1, argv + 1);
+}

@@ -1,0 +1,59 @@
+/* vdtest — maneuver logic: open-loop driver inputs per step, KPI
+ * accumulation and the verdict. Internal to src/maneuver and src/sim. */
+#ifndef VDTEST_MANEUVER_DRIVER_H
+#define VDTEST_MANEUVER_DRIVER_H
+
+#include "vdtest/maneuver.h"
+#include "vdtest/model.h"
+#include "vdtest/sim.h"
+
+#define VD_MAN_MAX_POINTS VD_MAX_SPEEDS
+
+typedef struct vd_man_point { /* steady-circle: one speed point's means */
+    double n, delta, stw, ay, roll, beta, r, v;
+} vd_man_point;
+
+typedef struct vd_man_state {
+    /* speed controller */
+    double v_set, i_speed, throttle_hold;
+    int throttle_frozen;
+    /* curvature controller (steady circle) */
+    double i_curv;
+    /* common */
+    double max_ay, max_roll, max_r, max_beta;
+    int spun;
+    double spin_time;
+    /* acceleration */
+    double t60, t100, t80, t120, t402, vmax;
+    /* braking */
+    int braking, stopped;
+    double tb, xb, yb, yawb, vb, t_stop, x_stop;
+    double s08, s01;
+    int have08, have01;
+    double max_dyaw, max_dy, lock_time, slip_sum, slip_n, slip_max;
+    int abs_seen;
+    /* step steer */
+    double r_peak, t_peak, t90, ss_n, ss_r, ss_ay, ss_beta, ss_roll, ss_delta, ss_v;
+    int n_hist;
+    double r_hist[16384]; /* yaw rate after the steer step, every step */
+    /* steady circle */
+    int point;
+    vd_man_point pts[VD_MAN_MAX_POINTS];
+    double max_rad_err;
+} vd_man_state;
+
+void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms);
+/* Driver inputs for the step that starts at time t. */
+void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double t,
+                   double dt, vd_vehicle_inputs *in);
+/* After a step: accumulate KPIs; returns 1 when the maneuver is complete. */
+int vd_man_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
+                   const vd_vehicle_inputs *in, double dt);
+/* KPIs and verdict. */
+void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state *ms,
+                   vd_result *res);
+/* Simulated time the maneuver needs at most (duration, or the sum of the
+ * steady-circle points). */
+double vd_man_duration(const vd_scenario *sc);
+
+#endif

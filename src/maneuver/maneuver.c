@@ -1,0 +1,450 @@
+/* vdtest — open-loop maneuvers: the inputs a test driver (or a steering
+ * robot) gives, the KPIs the standards define, and the verdict from the
+ * scenario's criteria. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "driver.h"
+#include "vdtest/maneuver.h"
+
+#define G_ACC 9.80665
+#define DEG (180.0 / 3.14159265358979323846)
+#define KMH 3.6
+
+static double clamp(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static double speed_of(const vd_model *m)
+{
+    return m->out.speed;
+}
+
+/* Throttle for the road load at speed v: drag + rolling resistance through
+ * the current gear, converter near coupling. Feed-forward for the speed
+ * controller, so a run that starts at speed does not sag while the
+ * integrator fills. */
+static double throttle_feedforward(const vd_model *m, double v)
+{
+    const vd_vehicle_params *p = m->p;
+    const vd_aero_params *ae = &p->aero;
+    double f = p->mass * G_ACC * p->tire[0].rolling_resistance +
+               0.5 * ae->air_density * ae->drag_coefficient * ae->frontal_area * v * v;
+    const vd_gearbox_params *gb = &p->powertrain.gearbox;
+    int gear = m->s.gear > 0 ? m->s.gear : 1;
+    double ratio = gb->ratios[gear - 1] * gb->final_drive;
+    double te = f * p->tire[0].radius / (ratio * gb->efficiency);
+    double we = v / p->tire[0].radius * ratio / 0.9;
+    double full = vd_curve_eval(&p->powertrain.engine.full_load, we);
+    double drag = vd_curve_eval(&p->powertrain.engine.drag, we);
+    return clamp((te - drag) / (full - drag), 0.0, 1.0);
+}
+
+static double speed_control(const vd_model *m, vd_man_state *ms, double v_set, double dt)
+{
+    const double kp = 0.3, ki = 0.3; /* [1/(m/s)], [1/(m s)] */
+    double e = v_set - speed_of(m);
+    double ff = throttle_feedforward(m, v_set);
+    double u = ff + kp * e + ki * ms->i_speed;
+    if ((u < 1.0 || e < 0) && (u > 0.0 || e > 0))
+        ms->i_speed += e * dt; /* conditional integration: no wind-up */
+    return clamp(u, 0.0, 1.0);
+}
+
+double vd_man_duration(const vd_scenario *sc)
+{
+    if (sc->maneuver.type == VD_MAN_STEADY_CIRCLE)
+        return sc->maneuver.hold_time * sc->maneuver.n_speeds;
+    return sc->simulation.duration;
+}
+
+void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms)
+{
+    (void)m;
+    memset(ms, 0, sizeof *ms);
+    ms->v_set = sc->maneuver.initial_speed;
+    ms->t60 = ms->t100 = ms->t80 = ms->t120 = ms->t402 = NAN;
+    ms->t_stop = NAN;
+    ms->t_peak = ms->t90 = NAN;
+}
+
+static double ramp(double t, double t0, double dur, double amp)
+{
+    if (t <= t0)
+        return 0.0;
+    if (dur <= 0.0 || t >= t0 + dur)
+        return amp;
+    return amp * (t - t0) / dur;
+}
+
+void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double t,
+                   double dt, vd_vehicle_inputs *in)
+{
+    const vd_maneuver_params *mp = &sc->maneuver;
+    const vd_vehicle_params *p = m->p;
+    memset(in, 0, sizeof *in);
+    in->abs_enabled = mp->abs < 0 ? p->abs.enabled : mp->abs;
+    if (t >= sc->external.start && t < sc->external.end) {
+        for (int k = 0; k < 3; k++) {
+            in->f_ext[k] = sc->external.force[k];
+            in->m_ext[k] = sc->external.moment[k];
+        }
+    }
+    switch (mp->type) {
+    case VD_MAN_ACCELERATION:
+        in->throttle = mp->throttle;
+        break;
+    case VD_MAN_BRAKING:
+        if (t < mp->brake_start) {
+            in->throttle = speed_control(m, ms, mp->initial_speed, dt);
+        } else {
+            in->brake_pedal = ramp(t, mp->brake_start, mp->brake_ramp, mp->brake_pedal);
+        }
+        break;
+    case VD_MAN_STEP_STEER:
+        if (t < mp->steer_start) {
+            in->throttle = speed_control(m, ms, mp->initial_speed, dt);
+            ms->throttle_hold = in->throttle;
+        } else {
+            in->throttle = ms->throttle_hold; /* ISO 7401: throttle held */
+        }
+        in->stw_angle = ramp(t, mp->steer_start, mp->steer_ramp, mp->steer_amplitude);
+        break;
+    case VD_MAN_STEADY_CIRCLE: {
+        int k = (int)(t / mp->hold_time);
+        if (k >= mp->n_speeds)
+            k = mp->n_speeds - 1;
+        double tk = t - k * mp->hold_time;
+        double v0 = k > 0 ? mp->speeds[k - 1] : mp->speeds[0];
+        double v1 = mp->speeds[k];
+        double frac = clamp(tk / (0.4 * mp->hold_time), 0.0, 1.0);
+        double vset = v0 + (v1 - v0) * frac;
+        in->throttle = speed_control(m, ms, vset, dt);
+        /* hold the path curvature 1/R: feed-forward L/R plus PI on the error */
+        double v = speed_of(m) > 1.0 ? speed_of(m) : 1.0;
+        double kappa = m->s.rate[2] / v;
+        double e = 1.0 / mp->radius - kappa;
+        double L = p->wheelbase, i = p->steering.ratio;
+        ms->i_curv += e * dt;
+        in->stw_angle = i * (L / mp->radius + L * (1.0 * e + 2.0 * ms->i_curv));
+        break;
+    }
+    case VD_MAN_OPEN_LOOP:
+        if (mp->throttle_table.n > 0)
+            in->throttle = vd_curve_eval(&mp->throttle_table, t);
+        else if (mp->initial_speed > 0.0 && mp->brake_table.n == 0)
+            in->throttle = speed_control(m, ms, mp->initial_speed, dt);
+        if (mp->brake_table.n > 0)
+            in->brake_pedal = vd_curve_eval(&mp->brake_table, t);
+        if (mp->steering.n > 0)
+            in->stw_angle = vd_curve_eval(&mp->steering, t);
+        break;
+    }
+    in->throttle = clamp(in->throttle, 0.0, 1.0);
+    in->brake_pedal = clamp(in->brake_pedal, 0.0, 1.0);
+}
+
+int vd_man_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
+                   const vd_vehicle_inputs *in, double dt)
+{
+    const vd_maneuver_params *mp = &sc->maneuver;
+    const vd_vehicle_state *s = &m->s;
+    const vd_vehicle_out *o = &m->out;
+    double t = s->t, v = o->speed;
+    double ay = fabs(o->acc_body[1]), roll = fabs(s->ang[0]), r = fabs(s->rate[2]);
+    if (ay > ms->max_ay)
+        ms->max_ay = ay;
+    if (roll > ms->max_roll)
+        ms->max_roll = roll;
+    if (r > ms->max_r)
+        ms->max_r = r;
+    if (v > 5.0 && fabs(o->sideslip) > ms->max_beta)
+        ms->max_beta = fabs(o->sideslip);
+    if (v > 5.0 && fabs(o->sideslip) > sc->max_sideslip) {
+        ms->spun = 1;
+        ms->spin_time = t;
+        return 1;
+    }
+    switch (mp->type) {
+    case VD_MAN_ACCELERATION: {
+        double kmh = v * KMH;
+        if (isnan(ms->t60) && kmh >= 60.0)
+            ms->t60 = t;
+        if (isnan(ms->t80) && kmh >= 80.0)
+            ms->t80 = t;
+        if (isnan(ms->t100) && kmh >= 100.0)
+            ms->t100 = t;
+        if (isnan(ms->t120) && kmh >= 120.0)
+            ms->t120 = t;
+        double cg[3];
+        vd_model_cg(m, cg);
+        if (isnan(ms->t402) && cg[0] >= 402.0)
+            ms->t402 = t;
+        if (v > ms->vmax)
+            ms->vmax = v;
+        break;
+    }
+    case VD_MAN_BRAKING: {
+        double cg[3];
+        if (!ms->braking && in->brake_pedal > 0.0) {
+            vd_model_cg(m, cg);
+            ms->braking = 1;
+            ms->tb = t - dt; /* the pedal moved during this step */
+            ms->xb = cg[0];
+            ms->yb = cg[1];
+            ms->yawb = s->ang[2];
+            ms->vb = v;
+        }
+        if (!ms->braking)
+            break;
+        vd_model_cg(m, cg);
+        double dyaw = fabs(s->ang[2] - ms->yawb), dy = fabs(cg[1] - ms->yb);
+        if (dyaw > ms->max_dyaw)
+            ms->max_dyaw = dyaw;
+        if (dy > ms->max_dy)
+            ms->max_dy = dy;
+        if (!ms->have08 && v <= 0.8 * ms->vb) {
+            ms->have08 = 1;
+            ms->s08 = cg[0] - ms->xb;
+        }
+        if (!ms->have01 && v <= 0.1 * ms->vb) {
+            ms->have01 = 1;
+            ms->s01 = cg[0] - ms->xb;
+        }
+        if (v > 10.0 / KMH) {
+            int any = 0;
+            for (int i = 0; i < VD_NWHEEL; i++)
+                if (o->w[i].slip < -0.95)
+                    any = 1;
+            if (any)
+                ms->lock_time += dt;
+            int act = 0;
+            for (int i = 0; i < VD_NWHEEL; i++)
+                act |= s->w[i].abs_active;
+            if (act)
+                ms->abs_seen = 1;
+            if (ms->abs_seen && in->abs_enabled) {
+                for (int i = 0; i < VD_NWHEEL; i++) {
+                    double sl = -o->w[i].slip;
+                    ms->slip_sum += sl;
+                    ms->slip_n += 1.0;
+                    if (sl > ms->slip_max)
+                        ms->slip_max = sl;
+                }
+            }
+        }
+        if (!ms->stopped && v < 0.02) {
+            ms->stopped = 1;
+            ms->t_stop = t;
+            ms->x_stop = cg[0];
+        }
+        if (ms->stopped && t > ms->t_stop + 0.5)
+            return 1;
+        break;
+    }
+    case VD_MAN_STEP_STEER: {
+        double t50 = mp->steer_start + 0.5 * mp->steer_ramp;
+        if (t >= t50 && ms->n_hist < (int)(sizeof ms->r_hist / sizeof ms->r_hist[0]))
+            ms->r_hist[ms->n_hist++] = s->rate[2];
+        if (t > sc->simulation.duration - 1.0) {
+            ms->ss_n += 1.0;
+            ms->ss_r += s->rate[2];
+            ms->ss_ay += o->acc_body[1];
+            ms->ss_beta += o->sideslip;
+            ms->ss_roll += s->ang[0];
+            ms->ss_delta += s->rack_angle;
+            ms->ss_v += v;
+        }
+        break;
+    }
+    case VD_MAN_STEADY_CIRCLE: {
+        int k = (int)((t - 0.5 * dt) / mp->hold_time);
+        if (k >= mp->n_speeds)
+            return 1;
+        double tk = t - k * mp->hold_time;
+        if (tk > 0.7 * mp->hold_time) {
+            vd_man_point *pt = &ms->pts[k];
+            pt->n += 1.0;
+            pt->delta += s->rack_angle;
+            pt->stw += in->stw_angle;
+            pt->ay += o->acc_body[1];
+            pt->roll += s->ang[0];
+            pt->beta += o->sideslip;
+            pt->r += s->rate[2];
+            pt->v += v;
+            double rad = v / (fabs(s->rate[2]) > 1e-6 ? fabs(s->rate[2]) : 1e-6);
+            double err = fabs(rad - mp->radius) / mp->radius * 100.0;
+            if (err > ms->max_rad_err)
+                ms->max_rad_err = err;
+        }
+        break;
+    }
+    case VD_MAN_OPEN_LOOP:
+        break;
+    }
+    return 0;
+}
+
+static void kpi(vd_result *res, const char *name, double v)
+{
+    if (res->n_kpis >= VD_MAX_KPIS)
+        return;
+    vd_kpi *k = &res->kpis[res->n_kpis++];
+    snprintf(k->name, sizeof k->name, "%s", name);
+    k->value = v;
+}
+
+/* Least-squares slope of y on x. */
+static double slope(const double *x, const double *y, int n)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (int i = 0; i < n; i++) {
+        sx += x[i];
+        sy += y[i];
+        sxx += x[i] * x[i];
+        sxy += x[i] * y[i];
+    }
+    double d = n * sxx - sx * sx;
+    return n >= 2 && d != 0.0 ? (n * sxy - sx * sy) / d : NAN;
+}
+
+void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state *ms,
+                   vd_result *res)
+{
+    const vd_maneuver_params *mp = &sc->maneuver;
+    const vd_vehicle_params *p = m->p;
+    res->n_kpis = 0;
+    switch (mp->type) {
+    case VD_MAN_ACCELERATION:
+        kpi(res, "t_0_60_kmh_s", ms->t60);
+        kpi(res, "t_0_100_kmh_s", ms->t100);
+        kpi(res, "t_80_120_kmh_s", ms->t120 - ms->t80);
+        kpi(res, "t_402_m_s", ms->t402);
+        kpi(res, "v_max_kmh", ms->vmax * KMH);
+        break;
+    case VD_MAN_BRAKING: {
+        double sd = ms->stopped ? ms->x_stop - ms->xb : NAN;
+        kpi(res, "stopping_distance_m", sd);
+        double vn = mp->initial_speed > 0 ? mp->initial_speed : ms->vb;
+        kpi(res, "stopping_distance_corrected_m", sd * (vn / ms->vb) * (vn / ms->vb));
+        kpi(res, "brake_speed_kmh", ms->vb * KMH);
+        double vb = 0.8 * ms->vb, ve = 0.1 * ms->vb;
+        kpi(res, "mfdd_mps2",
+            ms->have01 ? (vb * vb - ve * ve) / (2.0 * (ms->s01 - ms->s08)) : NAN);
+        kpi(res, "max_yaw_deg", ms->max_dyaw * DEG);
+        kpi(res, "max_lateral_deviation_m", ms->max_dy);
+        kpi(res, "wheel_lock_time_s", ms->lock_time);
+        kpi(res, "abs_slip_mean", ms->slip_n > 0 ? ms->slip_sum / ms->slip_n : NAN);
+        kpi(res, "abs_slip_max", ms->slip_n > 0 ? ms->slip_max : NAN);
+        kpi(res, "time_to_stop_s", ms->stopped ? ms->t_stop - ms->tb : NAN);
+        break;
+    }
+    case VD_MAN_STEP_STEER: {
+        double n = ms->ss_n > 0 ? ms->ss_n : NAN;
+        double r = ms->ss_r / n, ay = ms->ss_ay / n, v = ms->ss_v / n;
+        double delta = ms->ss_delta / n;
+        double t50 = mp->steer_start + 0.5 * mp->steer_ramp;
+        double dt = sc->simulation.dt;
+        double t90 = NAN, tpk = NAN, rpk = 0.0;
+        for (int i = 0; i < ms->n_hist; i++) {
+            double ri = ms->r_hist[i] * (r < 0 ? -1.0 : 1.0);
+            if (isnan(t90) && ri >= 0.9 * fabs(r))
+                t90 = i * dt;
+            if (ri > rpk) {
+                rpk = ri;
+                tpk = i * dt;
+            }
+        }
+        kpi(res, "speed_kmh", v * KMH);
+        kpi(res, "yaw_rate_ss_dps", r * DEG);
+        kpi(res, "ay_ss_mps2", ay);
+        kpi(res, "yaw_rate_gain_per_s", mp->steer_amplitude != 0 ? r / mp->steer_amplitude : NAN);
+        kpi(res, "response_time_s", t90);
+        kpi(res, "peak_response_time_s", tpk);
+        kpi(res, "yaw_overshoot_pct", (rpk - fabs(r)) / fabs(r) * 100.0);
+        kpi(res, "sideslip_ss_deg", ms->ss_beta / n * DEG);
+        kpi(res, "roll_ss_deg", ms->ss_roll / n * DEG);
+        kpi(res, "roll_gradient_deg_per_g", ms->ss_roll / n * DEG / (ay / G_ACC));
+        kpi(res, "understeer_gradient_deg_per_g",
+            (delta - p->wheelbase * r / v) * DEG / (ay / G_ACC));
+        (void)t50;
+        break;
+    }
+    case VD_MAN_STEADY_CIRCLE: {
+        double x[VD_MAN_MAX_POINTS], yd[VD_MAN_MAX_POINTS], ys[VD_MAN_MAX_POINTS],
+            yr[VD_MAN_MAX_POINTS], yb[VD_MAN_MAX_POINTS];
+        int n = 0;
+        double maxay = 0.0;
+        for (int k = 0; k < mp->n_speeds; k++) {
+            const vd_man_point *pt = &ms->pts[k];
+            if (pt->n <= 0)
+                continue;
+            double ay = pt->ay / pt->n;
+            if (fabs(ay) > maxay)
+                maxay = fabs(ay);
+            /* the linear range: ISO 4138 evaluates gradients at low a_y */
+            if (fabs(ay) > 0.4 * G_ACC)
+                continue;
+            x[n] = ay / G_ACC;
+            yd[n] = pt->delta / pt->n * DEG;
+            ys[n] = pt->stw / pt->n * DEG;
+            yr[n] = pt->roll / pt->n * DEG;
+            yb[n] = pt->beta / pt->n * DEG;
+            n++;
+        }
+        kpi(res, "understeer_gradient_deg_per_g", slope(x, yd, n));
+        kpi(res, "steer_gradient_deg_per_g", slope(x, ys, n));
+        kpi(res, "roll_gradient_deg_per_g", slope(x, yr, n));
+        kpi(res, "sideslip_gradient_deg_per_g", slope(x, yb, n));
+        kpi(res, "max_steady_ay_mps2", maxay);
+        kpi(res, "max_radius_error_pct", ms->max_rad_err);
+        break;
+    }
+    case VD_MAN_OPEN_LOOP:
+        break;
+    }
+    kpi(res, "max_ay_mps2", ms->max_ay);
+    kpi(res, "max_roll_deg", ms->max_roll * DEG);
+    kpi(res, "max_yaw_rate_dps", ms->max_r * DEG);
+    kpi(res, "max_sideslip_deg", ms->max_beta * DEG);
+    kpi(res, "final_speed_kmh", m->out.speed * KMH);
+
+    /* verdict */
+    res->verdict = VD_PASS;
+    res->reason[0] = '\0';
+    if (ms->spun) {
+        res->verdict = VD_FAIL;
+        snprintf(res->reason, sizeof res->reason, "spin-out: sideslip beyond %.0f deg at t=%.2f s",
+                 sc->max_sideslip * DEG, ms->spin_time);
+        return;
+    }
+    for (int c = 0; c < sc->n_criteria; c++) {
+        const vd_criterion *cr = &sc->criteria[c];
+        double v = NAN;
+        int found = 0;
+        for (int k = 0; k < res->n_kpis; k++)
+            if (strcmp(res->kpis[k].name, cr->kpi) == 0) {
+                v = res->kpis[k].value;
+                found = 1;
+            }
+        const char *why = NULL;
+        char buf[200];
+        if (!found || isnan(v))
+            why = "not reached";
+        else if (cr->has_min && v < cr->min) {
+            snprintf(buf, sizeof buf, "%.4g < min %.4g", v, cr->min);
+            why = buf;
+        } else if (cr->has_max && v > cr->max) {
+            snprintf(buf, sizeof buf, "%.4g > max %.4g", v, cr->max);
+            why = buf;
+        }
+        if (why) {
+            size_t len = strlen(res->reason);
+            snprintf(res->reason + len, sizeof res->reason - len, "%s%s %s",
+                     res->verdict == VD_FAIL ? "; " : "", cr->kpi, why);
+            res->verdict = VD_FAIL;
+        }
+    }
+}

@@ -1,0 +1,83 @@
+/* vdtest — scenario defaults, maneuver type names and their KPI names. */
+#include <stdio.h>
+#include <string.h>
+
+#include "vdtest/maneuver.h"
+#include "vdtest/scenario.h"
+
+void vd_scenario_defaults(vd_scenario *s)
+{
+    memset(s, 0, sizeof *s);
+    s->maneuver.type = VD_MAN_OPEN_LOOP;
+    s->maneuver.abs = -1;
+    s->maneuver.brake_start = 1.0;
+    s->maneuver.brake_pedal = 1.0;
+    s->maneuver.brake_ramp = 0.2;
+    s->maneuver.throttle = 1.0;
+    s->maneuver.steer_start = 1.0;
+    s->maneuver.steer_amplitude = 0.0;
+    s->maneuver.steer_ramp = 0.15;
+    s->maneuver.radius = 100.0;
+    s->maneuver.hold_time = 8.0;
+    s->road.mu = 1.0;
+    s->external.start = 0.0;
+    s->external.end = 1e30;
+    s->simulation.dt = 1e-3;
+    s->simulation.duration = 10.0;
+    s->simulation.output_rate = 100.0;
+    s->simulation.format = VD_FMT_CSV_GZ;
+    s->max_sideslip = 30.0 * 3.14159265358979323846 / 180.0;
+}
+
+static const char *const type_names[] = {"open-loop", "acceleration", "braking", "step-steer",
+                                         "steady-circle"};
+
+int vd_maneuver_type_from_name(const char *name)
+{
+    for (int i = 0; i < (int)(sizeof type_names / sizeof type_names[0]); i++)
+        if (strcmp(name, type_names[i]) == 0)
+            return i;
+    return -1;
+}
+
+const char *vd_maneuver_type_name(vd_maneuver_type t)
+{
+    if ((int)t < 0 || (int)t >= (int)(sizeof type_names / sizeof type_names[0]))
+        return "?";
+    return type_names[t];
+}
+
+/* KPIs every run reports. */
+static const char *const common_kpis[] = {"max_ay_mps2", "max_roll_deg", "max_yaw_rate_dps",
+                                          "max_sideslip_deg", "final_speed_kmh"};
+static const char *const accel_kpis[] = {"t_0_60_kmh_s", "t_0_100_kmh_s", "t_80_120_kmh_s",
+                                         "t_402_m_s", "v_max_kmh"};
+static const char *const braking_kpis[] = {
+    "stopping_distance_m", "stopping_distance_corrected_m", "brake_speed_kmh", "mfdd_mps2",
+    "max_yaw_deg", "max_lateral_deviation_m", "wheel_lock_time_s", "abs_slip_mean",
+    "abs_slip_max", "time_to_stop_s"};
+static const char *const step_kpis[] = {
+    "speed_kmh", "yaw_rate_ss_dps", "ay_ss_mps2", "yaw_rate_gain_per_s", "response_time_s",
+    "peak_response_time_s", "yaw_overshoot_pct", "sideslip_ss_deg", "roll_ss_deg",
+    "roll_gradient_deg_per_g", "understeer_gradient_deg_per_g"};
+static const char *const circle_kpis[] = {
+    "understeer_gradient_deg_per_g", "steer_gradient_deg_per_g", "roll_gradient_deg_per_g",
+    "sideslip_gradient_deg_per_g", "max_steady_ay_mps2", "max_radius_error_pct"};
+
+#define ADD(list)                                                                        \
+    for (size_t k = 0; k < sizeof list / sizeof list[0] && n < max; k++)                 \
+    names[n++] = list[k]
+
+int vd_maneuver_kpi_names(vd_maneuver_type t, const char **names, int max)
+{
+    int n = 0;
+    switch (t) {
+    case VD_MAN_ACCELERATION: ADD(accel_kpis); break;
+    case VD_MAN_BRAKING: ADD(braking_kpis); break;
+    case VD_MAN_STEP_STEER: ADD(step_kpis); break;
+    case VD_MAN_STEADY_CIRCLE: ADD(circle_kpis); break;
+    case VD_MAN_OPEN_LOOP: break;
+    }
+    ADD(common_kpis);
+    return n;
+}

@@ -1,0 +1,211 @@
+/* vdtest — one run: set-up, the fixed-step loop, trace rows, verdict. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "../maneuver/driver.h"
+#include "vdtest/io.h"
+#include "vdtest/model.h"
+#include "vdtest/road.h"
+#include "vdtest/sim.h"
+
+/* The trace columns. Names follow the Chalmers thesis's logged-data table
+ * where it has one (timer, s, r, yaw, vx, vy, ax, ay, yaw_vel, stw_angle,
+ * throttle, eng_torq, engine_rps, gear, X, Y). */
+#define W4(n, u, d) {n "_FL", u, d " (front left)"}, {n "_FR", u, d " (front right)"}, \
+                    {n "_RL", u, d " (rear left)"}, {n "_RR", u, d " (rear right)"}
+static const vd_signal_info signals[] = {
+    {"timer", "s", "simulated time"},
+    {"s", "m", "station of the CG along the road centre line"},
+    {"r", "m", "lateral offset of the CG from the centre line, + left"},
+    {"X", "m", "CG position, inertial X"},
+    {"Y", "m", "CG position, inertial Y"},
+    {"Z", "m", "CG height"},
+    {"yaw", "rad", "yaw angle, + counter-clockwise"},
+    {"roll", "rad", "roll angle, + right side down (ISO 8855)"},
+    {"pitch", "rad", "pitch angle, + nose down"},
+    {"vx", "m/s", "longitudinal velocity, body axes"},
+    {"vy", "m/s", "lateral velocity, body axes"},
+    {"speed", "m/s", "horizontal speed"},
+    {"ax", "m/s^2", "longitudinal acceleration of the CG, body axes"},
+    {"ay", "m/s^2", "lateral acceleration of the CG, body axes"},
+    {"yaw_vel", "rad/s", "yaw rate"},
+    {"roll_vel", "rad/s", "roll rate"},
+    {"sideslip", "rad", "body sideslip angle atan(vy/vx)"},
+    {"stw_angle", "rad", "steering-wheel angle, + left"},
+    {"stw_torq", "N*m", "steering-wheel torque held by the driver"},
+    {"steer_FL", "rad", "road-wheel angle, front left"},
+    {"steer_FR", "rad", "road-wheel angle, front right"},
+    {"throttle", "1", "accelerator pedal [0, 1]"},
+    {"brake_pedal", "1", "brake pedal [0, 1]"},
+    {"eng_torq", "N*m", "engine torque"},
+    {"engine_rps", "rad/s", "engine speed"},
+    {"gear", "1", "gear engaged"},
+    W4("Fx", "N", "tire longitudinal force"),
+    W4("Fy", "N", "tire lateral force"),
+    W4("Fz", "N", "tire vertical load"),
+    W4("slip", "1", "longitudinal slip (+ drive, - brake)"),
+    W4("alpha", "rad", "slip angle"),
+    W4("omega", "rad/s", "wheel spin"),
+    W4("p_brake", "Pa", "wheel brake pressure"),
+    W4("zeta", "m", "suspension travel, + bump"),
+};
+#define NSIG ((int)(sizeof signals / sizeof signals[0]))
+
+int vd_signal_count(void)
+{
+    return NSIG;
+}
+
+const vd_signal_info *vd_signal_get(int i)
+{
+    return i >= 0 && i < NSIG ? &signals[i] : NULL;
+}
+
+static void fill_row(const vd_model *m, const vd_vehicle_inputs *in, double *row)
+{
+    const vd_vehicle_state *s = &m->s;
+    const vd_vehicle_out *o = &m->out;
+    double cg[3];
+    vd_model_cg(m, cg);
+    int k = 0;
+    row[k++] = s->t;
+    row[k++] = cg[0];
+    row[k++] = cg[1];
+    row[k++] = cg[0];
+    row[k++] = cg[1];
+    row[k++] = cg[2];
+    row[k++] = s->ang[2];
+    row[k++] = s->ang[0];
+    row[k++] = s->ang[1];
+    row[k++] = s->vel[0];
+    row[k++] = s->vel[1];
+    row[k++] = o->speed;
+    row[k++] = o->acc_body[0];
+    row[k++] = o->acc_body[1];
+    row[k++] = s->rate[2];
+    row[k++] = s->rate[0];
+    row[k++] = o->sideslip;
+    row[k++] = in->stw_angle;
+    row[k++] = o->stw_torque;
+    row[k++] = o->w[0].steer;
+    row[k++] = o->w[1].steer;
+    row[k++] = in->throttle;
+    row[k++] = in->brake_pedal;
+    row[k++] = o->engine_torque;
+    row[k++] = s->engine_speed;
+    row[k++] = s->gear;
+    for (int i = 0; i < VD_NWHEEL; i++)
+        row[k++] = o->w[i].fx;
+    for (int i = 0; i < VD_NWHEEL; i++)
+        row[k++] = o->w[i].fy;
+    for (int i = 0; i < VD_NWHEEL; i++)
+        row[k++] = o->w[i].fz;
+    for (int i = 0; i < VD_NWHEEL; i++)
+        row[k++] = o->w[i].slip;
+    for (int i = 0; i < VD_NWHEEL; i++)
+        row[k++] = vd_wheel_alpha(&o->w[i]);
+    for (int i = 0; i < VD_NWHEEL; i++)
+        row[k++] = s->w[i].omega;
+    for (int i = 0; i < VD_NWHEEL; i++)
+        row[k++] = s->w[i].p_brake;
+    for (int i = 0; i < VD_NWHEEL; i++)
+        row[k++] = s->w[i].zeta;
+}
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_run_options *opt,
+                 vd_result *res, vd_error *err)
+{
+    memset(res, 0, sizeof *res);
+    double dt = opt && opt->dt > 0 ? opt->dt : sc->simulation.dt;
+    double rate = opt && opt->output_rate > 0 ? opt->output_rate : sc->simulation.output_rate;
+    vd_format fmt = opt ? opt->format : sc->simulation.format;
+    long decim = lround(1.0 / (rate * dt));
+    if (decim < 1)
+        decim = 1;
+    double duration = vd_man_duration(sc);
+    long long nsteps = llround(duration / dt);
+
+    vd_road road;
+    vd_road_init(&road, &sc->road);
+    vd_model *m = calloc(1, sizeof *m);
+    vd_man_state *ms = calloc(1, sizeof *ms);
+    vd_trace *tr = NULL;
+    vd_status st = VD_OK;
+    if (!m || !ms) {
+        st = vd_error_set(err, VD_ERR_INTERNAL, NULL, 0, 0, "out of memory");
+        goto cleanup;
+    }
+    st = vd_model_init(m, veh, &road, 0.0, 0.0, 0.0, sc->maneuver.initial_speed, err);
+    if (st != VD_OK)
+        goto cleanup;
+    vd_man_init(sc, m, ms);
+    if (opt && opt->trace_path) {
+        const char *names[NSIG], *units[NSIG];
+        for (int i = 0; i < NSIG; i++) {
+            names[i] = signals[i].name;
+            units[i] = signals[i].unit;
+        }
+        st = vd_trace_open(&tr, opt->trace_path, fmt, NSIG, names, units, err);
+        if (st != VD_OK)
+            goto cleanup;
+    }
+    double row[NSIG];
+    vd_vehicle_inputs in;
+    double c0 = cpu_now();
+    vd_man_inputs(sc, m, ms, 0.0, dt, &in);
+    if (tr) {
+        fill_row(m, &in, row);
+        if ((st = vd_trace_row(tr, row, err)) != VD_OK)
+            goto cleanup;
+    }
+    long long k;
+    for (k = 1; k <= nsteps; k++) {
+        double t = (double)(k - 1) * dt;
+        vd_man_inputs(sc, m, ms, t, dt, &in);
+        st = vd_model_step(m, &in, dt, err);
+        m->s.t = (double)k * dt; /* no drift of the clock */
+        if (st != VD_OK) {
+            res->fail_time_s = m->s.t;
+            snprintf(res->fail_state, sizeof res->fail_state, "%s", err ? err->msg : "");
+            res->steps = k;
+            res->sim_time_s = m->s.t;
+            goto cleanup;
+        }
+        int done = vd_man_observe(sc, m, ms, &in, dt);
+        if (tr && (k % decim == 0 || done)) {
+            fill_row(m, &in, row);
+            if ((st = vd_trace_row(tr, row, err)) != VD_OK)
+                goto cleanup;
+        }
+        if (done) {
+            k++;
+            break;
+        }
+    }
+    res->steps = k - 1;
+    res->sim_time_s = m->s.t;
+    vd_man_finish(sc, m, ms, res);
+    if (tr) {
+        st = vd_trace_commit(tr, err);
+        tr = NULL;
+        if (st != VD_OK)
+            goto cleanup;
+    }
+    res->cpu_time_s = cpu_now() - c0;
+cleanup:
+    if (tr)
+        vd_trace_abort(tr);
+    free(ms);
+    free(m);
+    return st;
+}

@@ -1,0 +1,298 @@
+/* vdtest — vehicle parameter defaults and cross-field physics checks. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "vdtest/vehicle.h"
+
+#define RPM (3.14159265358979323846 / 30.0)
+
+double vd_curve_eval(const vd_curve *c, double x)
+{
+    if (c->n <= 0)
+        return 0.0;
+    if (x <= c->x[0])
+        return c->y[0];
+    if (x >= c->x[c->n - 1])
+        return c->y[c->n - 1];
+    int lo = 0, hi = c->n - 1;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (c->x[mid] <= x)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double u = (x - c->x[lo]) / (c->x[hi] - c->x[lo]);
+    return c->y[lo] + u * (c->y[hi] - c->y[lo]);
+}
+
+double vd_curve_eval_d(const vd_curve *c, double x, double *dydx)
+{
+    *dydx = 0.0;
+    if (c->n <= 0)
+        return 0.0;
+    if (x <= c->x[0])
+        return c->y[0];
+    if (x >= c->x[c->n - 1])
+        return c->y[c->n - 1];
+    int lo = 0, hi = c->n - 1;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (c->x[mid] <= x)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double s = (c->y[hi] - c->y[lo]) / (c->x[hi] - c->x[lo]);
+    *dydx = s;
+    return c->y[lo] + s * (x - c->x[lo]);
+}
+
+static void set_curve(vd_curve *c, int n, const double *x, const double *y, double xs, double ys)
+{
+    c->n = n;
+    for (int i = 0; i < n; i++) {
+        c->x[i] = x[i] * xs;
+        c->y[i] = y[i] * ys;
+    }
+}
+
+/* Generic passenger-car TMeasy set (REFERENCE.md section 1, after Rill and
+ * Chrono's GuessPassCar70Par), per unit load. */
+static void tire_defaults(vd_tire_params *t)
+{
+    t->radius = 0.316;
+    t->width = 0.205;
+    t->fz_nom = 3900.0;
+    t->cz = 230000.0;
+    t->dz = 250.0;
+    t->cx = 0.9 * 230000.0;
+    t->dx = 500.0;
+    t->cy = 0.8 * 230000.0;
+    t->dy = 500.0;
+    t->mu_nom = 1.0;
+    t->dfx0_1 = 18.676;
+    t->dfx0_2 = 20.176;
+    t->sxm_1 = 0.17;
+    t->sxm_2 = 0.15;
+    t->fxm_1 = 1.1205;
+    t->fxm_2 = 1.072;
+    t->sxs_1 = 0.90;
+    t->sxs_2 = 0.95;
+    t->fxs_1 = 0.8766;
+    t->fxs_2 = 0.8245;
+    t->dfy0_1 = 14.986;
+    t->dfy0_2 = 10.051;
+    t->sym_1 = 0.182;
+    t->sym_2 = 0.245;
+    t->fym_1 = 1.0084;
+    t->fym_2 = 0.900;
+    t->sys_1 = 0.825;
+    t->sys_2 = 0.913;
+    t->fys_1 = 0.839;
+    t->fys_2 = 0.768;
+    t->ntrail0_1 = 0.178;
+    t->ntrail0_2 = 0.19;
+    t->sy0_1 = 0.191;
+    t->sy0_2 = 0.257;
+    t->sye_1 = 0.825;
+    t->sye_2 = 0.913;
+    t->contact_length = 0.14;
+    t->rolling_resistance = 0.012;
+    t->v_n = 0.01;
+}
+
+void vd_vehicle_defaults(vd_vehicle_params *p)
+{
+    memset(p, 0, sizeof *p);
+    snprintf(p->name, sizeof p->name, "default");
+    p->mass = 1600.0;
+    p->cg_height = 0.55;
+    p->wheelbase = 2.6;
+    p->cg_to_front_axle = 1.05;
+    p->track_front = 1.54;
+    p->track_rear = 1.54;
+    p->inertia.roll = 550.0;
+    p->inertia.pitch = 2300.0;
+    p->inertia.yaw = 2500.0;
+    p->inertia.xz = 0.0;
+    p->dimensions.length = 4.5;
+    p->dimensions.width = 1.8;
+    p->dimensions.front_overhang = 0.9;
+    p->dimensions.rear_overhang = 1.0;
+    for (int a = 0; a < 2; a++) {
+        vd_suspension_params *s = &p->suspension[a];
+        s->spring_rate = a == 0 ? 30000.0 : 28000.0;
+        s->damper_bump = 2500.0;
+        s->damper_rebound = 3500.0;
+        s->bump_stop_gap = 0.08;
+        s->bump_stop_rate = 300000.0;
+        s->rebound_stop_gap = 0.10;
+        s->rebound_stop_rate = 300000.0;
+        s->anti_roll_bar = a == 0 ? 30000.0 : 15000.0;
+        s->roll_center_height = a == 0 ? 0.08 : 0.12;
+        s->unsprung_mass = 45.0;
+        s->wheel_inertia = 1.0;
+        tire_defaults(&p->tire[a]);
+    }
+    p->steering.ratio = 16.0;
+    p->steering.ackermann = 0.5;
+    p->steering.max_wheel_angle = 0.6;
+    p->steering.column_stiffness = 1500.0;
+    p->steering.caster_trail = 0.02;
+    p->steering.time_constant = 0.02;
+
+    vd_powertrain_params *pt = &p->powertrain;
+    pt->layout = VD_FWD;
+    pt->front_share = 0.5;
+    {
+        static const double rpm[] = {800, 1000, 1600, 2500, 3500, 4500, 5000, 6000, 6500};
+        static const double nm[] = {150, 180, 210, 225, 230, 228, 220, 195, 170};
+        set_curve(&pt->engine.full_load, 9, rpm, nm, RPM, 1.0);
+        static const double drpm[] = {800, 6500};
+        static const double dnm[] = {-15, -45};
+        set_curve(&pt->engine.drag, 2, drpm, dnm, RPM, 1.0);
+    }
+    pt->engine.idle_speed = 750.0 * RPM;
+    pt->engine.max_speed = 6500.0 * RPM;
+    pt->engine.inertia = 0.2;
+    {
+        static const double sr[] = {0.0, 0.5, 0.8, 0.9, 0.95, 1.0};
+        static const double k[] = {14.0, 14.5, 17.0, 22.0, 35.0, 1000.0};
+        static const double tr[] = {2.0, 1.55, 1.15, 1.0, 1.0, 1.0};
+        set_curve(&pt->converter.k_factor, 6, sr, k, 1.0, 1.0);
+        set_curve(&pt->converter.torque_ratio, 6, sr, tr, 1.0, 1.0);
+    }
+    pt->converter.turbine_inertia = 0.05;
+    {
+        static const double r[] = {4.15, 2.37, 1.56, 1.16, 0.86};
+        pt->gearbox.n_gears = 5;
+        for (int i = 0; i < 5; i++)
+            pt->gearbox.ratios[i] = r[i];
+    }
+    pt->gearbox.final_drive = 3.3;
+    pt->gearbox.efficiency = 0.92;
+    pt->gearbox.upshift_speed_full = 6000.0 * RPM;
+    pt->gearbox.upshift_speed_light = 2000.0 * RPM;
+    pt->gearbox.downshift_speed = 1100.0 * RPM;
+    pt->gearbox.shift_time = 0.5;
+
+    p->brakes.max_pressure = 150e5;
+    p->brakes.max_torque = 8000.0;
+    p->brakes.front_share = 0.7;
+    p->brakes.time_constant = 0.03;
+
+    p->abs.enabled = 1;
+    p->abs.target_slip = 0.15;
+    p->abs.kp = 10.0;
+    p->abs.ki = 2.0;
+    p->abs.min_speed = 2.0;
+
+    p->aero.drag_coefficient = 0.30;
+    p->aero.frontal_area = 2.2;
+    p->aero.lift_front = 0.0;
+    p->aero.lift_rear = 0.0;
+    p->aero.air_density = 1.2;
+}
+
+#define FAIL(...)                                                                        \
+    do {                                                                                 \
+        return vd_error_set(err, VD_ERR_INPUT, NULL, 0, 0, __VA_ARGS__);                 \
+    } while (0)
+
+static vd_status check_tire(const vd_tire_params *t, const char *axle, vd_error *err)
+{
+    /* Rill: the initial slope must reach the peak, dF0 >= 2 FM / sM, at
+     * both reference loads, else the characteristic has no maximum at sM. */
+    if (t->dfx0_1 < 2.0 * t->fxm_1 / t->sxm_1)
+        FAIL("vehicle.tires.%s.dfx0_1: %.4g is below 2*fxm_1/sxm_1 = %.4g (no friction peak at sxm)",
+             axle, t->dfx0_1, 2.0 * t->fxm_1 / t->sxm_1);
+    if (t->dfx0_2 < 2.0 * t->fxm_2 / t->sxm_2)
+        FAIL("vehicle.tires.%s.dfx0_2: %.4g is below 2*fxm_2/sxm_2 = %.4g", axle, t->dfx0_2,
+             2.0 * t->fxm_2 / t->sxm_2);
+    if (t->dfy0_1 < 2.0 * t->fym_1 / t->sym_1)
+        FAIL("vehicle.tires.%s.dfy0_1: %.4g is below 2*fym_1/sym_1 = %.4g", axle, t->dfy0_1,
+             2.0 * t->fym_1 / t->sym_1);
+    if (t->dfy0_2 < 2.0 * t->fym_2 / t->sym_2)
+        FAIL("vehicle.tires.%s.dfy0_2: %.4g is below 2*fym_2/sym_2 = %.4g", axle, t->dfy0_2,
+             2.0 * t->fym_2 / t->sym_2);
+    if (!(t->sxs_1 > t->sxm_1) || !(t->sxs_2 > t->sxm_2))
+        FAIL("vehicle.tires.%s.sxs_1: sliding slip must exceed the peak slip sxm", axle);
+    if (!(t->sys_1 > t->sym_1) || !(t->sys_2 > t->sym_2))
+        FAIL("vehicle.tires.%s.sys_1: sliding slip must exceed the peak slip sym", axle);
+    if (t->fxs_1 > t->fxm_1 || t->fxs_2 > t->fxm_2)
+        FAIL("vehicle.tires.%s.fxs_1: sliding force above the peak force fxm", axle);
+    if (t->fys_1 > t->fym_1 || t->fys_2 > t->fym_2)
+        FAIL("vehicle.tires.%s.fys_1: sliding force above the peak force fym", axle);
+    if (!(t->sye_1 > t->sy0_1) || !(t->sye_2 > t->sy0_2))
+        FAIL("vehicle.tires.%s.sye_1: must exceed sy0 (trail zero crossing)", axle);
+    /* Degressive load laws must stay positive up to 3 x nominal load. */
+    for (int k = 0; k < 2; k++) {
+        double y1 = k ? t->fym_1 : t->fxm_1, y2 = 2.0 * (k ? t->fym_2 : t->fxm_2);
+        double r = 3.0;
+        if (r * (2 * y1 - y2 / 2 - (y1 - y2 / 2) * r) <= 0)
+            FAIL("vehicle.tires.%s.%s: load degression makes the peak force vanish below "
+                 "3x fz_nom", axle, k ? "fym_2" : "fxm_2");
+    }
+    return VD_OK;
+}
+
+vd_status vd_vehicle_check(const vd_vehicle_params *p, vd_error *err)
+{
+    if (!(p->cg_to_front_axle > 0 && p->cg_to_front_axle < p->wheelbase))
+        FAIL("vehicle.cg_to_front_axle: %.4g m must lie between the axles (0, wheelbase %.4g m)",
+             p->cg_to_front_axle, p->wheelbase);
+    double mu_total = 2.0 * (p->suspension[0].unsprung_mass + p->suspension[1].unsprung_mass);
+    if (!(mu_total < 0.5 * p->mass))
+        FAIL("vehicle.suspension.front.unsprung_mass: unsprung masses (%.4g kg in all) must be "
+             "well below half the vehicle mass (%.4g kg)", mu_total, p->mass);
+    double ms = p->mass - mu_total;
+    double hs = (p->mass * p->cg_height - 2.0 * (p->suspension[0].unsprung_mass * p->tire[0].radius +
+                                                p->suspension[1].unsprung_mass * p->tire[1].radius)) /
+                ms;
+    if (!(hs > 0.05))
+        FAIL("vehicle.cg_height: %.4g m puts the sprung-mass CG at %.4g m, below the wheel "
+             "centres' reach; raise cg_height", p->cg_height, hs);
+    for (int a = 0; a < 2; a++) {
+        vd_status st = check_tire(&p->tire[a], a ? "rear" : "front", err);
+        if (st != VD_OK)
+            return st;
+        double track = a ? p->track_rear : p->track_front;
+        if (!(p->suspension[a].roll_center_height < hs))
+            FAIL("vehicle.suspension.%s.roll_center_height: %.4g m must be below the sprung CG "
+                 "(%.4g m)", a ? "rear" : "front", p->suspension[a].roll_center_height, hs);
+        if (!(track > 2.0 * p->tire[a].width))
+            FAIL("vehicle.track_%s: %.4g m is narrower than two tires", a ? "rear" : "front", track);
+    }
+    const vd_gearbox_params *gb = &p->powertrain.gearbox;
+    for (int i = 1; i < gb->n_gears; i++)
+        if (!(gb->ratios[i] < gb->ratios[i - 1]))
+            FAIL("vehicle.powertrain.gearbox.ratios: gear %d ratio %.4g must be below gear %d's %.4g",
+                 i + 1, gb->ratios[i], i, gb->ratios[i - 1]);
+    if (!(gb->upshift_speed_full > gb->upshift_speed_light))
+        FAIL("vehicle.powertrain.gearbox.upshift_speed_full: must exceed upshift_speed_light");
+    for (int i = 1; i < gb->n_gears; i++) {
+        double after = gb->upshift_speed_light * gb->ratios[i] / gb->ratios[i - 1];
+        if (!(after > gb->downshift_speed))
+            FAIL("vehicle.powertrain.gearbox.downshift_speed: %.0f rpm is above the turbine speed "
+                 "after a light-throttle upshift to gear %d (%.0f rpm): the gearbox would hunt",
+                 gb->downshift_speed / RPM, i + 1, after / RPM);
+    }
+    const vd_engine_params *e = &p->powertrain.engine;
+    if (!(e->max_speed > e->idle_speed))
+        FAIL("vehicle.powertrain.engine.max_speed: must exceed idle_speed");
+    if (!(gb->upshift_speed_full <= e->max_speed))
+        FAIL("vehicle.powertrain.gearbox.upshift_speed_full: %.0f rpm is above the rev limiter "
+             "%.0f rpm", gb->upshift_speed_full / RPM, e->max_speed / RPM);
+    if (e->full_load.n < 2)
+        FAIL("vehicle.powertrain.engine.full_load: needs at least 2 points");
+    const vd_converter_params *c = &p->powertrain.converter;
+    if (c->k_factor.n < 2 || c->torque_ratio.n < 2)
+        FAIL("vehicle.powertrain.converter.k_factor: needs at least 2 points");
+    if (!(p->dimensions.length > p->dimensions.front_overhang + p->dimensions.rear_overhang))
+        FAIL("vehicle.dimensions.length: shorter than the two overhangs");
+    if (!(p->dimensions.width >= p->track_front && p->dimensions.width >= p->track_rear))
+        FAIL("vehicle.dimensions.width: %.4g m is narrower than the track", p->dimensions.width);
+    return VD_OK;
+}

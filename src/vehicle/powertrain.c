@@ -1,0 +1,147 @@
+/* vdtest — powertrain: engine full-load curve x throttle with idle governor
+ * and rev limiter, torque converter (K-factor / torque-ratio curves),
+ * automatic gearbox with a speed/throttle shift schedule, open
+ * differentials (and a fixed-split centre differential for AWD). */
+#include <math.h>
+
+#include "internal.h"
+
+/* Idle governor gain [N m per rad/s below idle]. */
+#define IDLE_GAIN 5.0
+
+static double turbine_speed(const vd_model_geom *g, const vd_vehicle_state *s, double ratio)
+{
+    double w = 0.0;
+    for (int i = 0; i < VD_NWHEEL; i++)
+        w += g->drive_share[i] * s->w[i].omega;
+    return w * ratio;
+}
+
+/* Converter pump/turbine torques for pump speed wp, turbine speed wt, and
+ * their partial derivatives dTp/dwp and dTt/dwt (analytic, from the slopes
+ * of the piecewise-linear K-factor and torque-ratio curves). */
+static void converter(const vd_converter_params *c, double wp, double wt, double *tp, double *tt,
+                      double *dtp_dwp, double *dtt_dwt)
+{
+    double dk, dtr;
+    if (wp >= wt && wp > 1e-6) {
+        double sr = wt > 0.0 ? wt / wp : 0.0;
+        double k = vd_curve_eval_d(&c->k_factor, sr, &dk);
+        double tr = vd_curve_eval_d(&c->torque_ratio, sr, &dtr);
+        if (wt <= 0.0)
+            dk = dtr = 0.0;
+        double q = wp / k;
+        *tp = q * q;
+        *tt = tr * *tp;
+        /* Tp = wp^2 / K(SR)^2, SR = wt/wp */
+        double dsr_dwp = -sr / wp, dsr_dwt = 1.0 / wp;
+        double dtp_dsr = -2.0 * *tp / k * dk;
+        *dtp_dwp = 2.0 * *tp / wp + dtp_dsr * dsr_dwp;
+        *dtt_dwt = (dtr * *tp + tr * dtp_dsr) * dsr_dwt;
+    } else if (wt > 1e-6) {
+        /* overrun: the turbine drives the pump, no multiplication */
+        double sr = wp > 0.0 ? wp / wt : 0.0;
+        double k = vd_curve_eval_d(&c->k_factor, sr, &dk);
+        if (wp <= 0.0)
+            dk = 0.0;
+        double q = wt / k;
+        *tp = -q * q;
+        *tt = *tp;
+        double dtp_dsr = 2.0 * q * q / k * dk;
+        *dtp_dwp = dtp_dsr / wt;
+        *dtt_dwt = -2.0 * q * q / wt + dtp_dsr * (-sr / wt);
+    } else {
+        *tp = *tt = 0.0;
+        *dtp_dwp = *dtt_dwt = 0.0;
+    }
+}
+
+static double engine_torque(const vd_engine_params *e, double we, double throttle)
+{
+    double full = vd_curve_eval(&e->full_load, we);
+    double drag = vd_curve_eval(&e->drag, we);
+    double t = throttle * full + (1.0 - throttle) * drag;
+    if (we < e->idle_speed) {
+        double gov = IDLE_GAIN * (e->idle_speed - we);
+        if (t + gov > full)
+            gov = full - t;
+        if (gov > 0.0)
+            t += gov;
+    }
+    if (we > e->max_speed && t > drag)
+        t = drag; /* fuel cut */
+    return t;
+}
+
+void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g,
+                        const vd_vehicle_state *s, double throttle, int neutral, vd_drive *d)
+{
+    const vd_gearbox_params *gb = &p->gearbox;
+    double ratio = s->gear > 0 && !neutral ? gb->ratios[s->gear - 1] * gb->final_drive : 0.0;
+    double wt = turbine_speed(g, s, ratio);
+    double we = s->engine_speed;
+    double tp, tt;
+    d->ratio = ratio;
+    d->turbine_speed = wt;
+    d->engine_torque = engine_torque(&p->engine, we, throttle);
+    if (ratio == 0.0) {
+        /* neutral: the converter spins the free turbine; no load */
+        d->pump_torque = 0.0;
+        d->dpump_dwe = 0.0;
+        d->turbine_torque = 0.0;
+        d->dturb_dwt = 0.0;
+        d->shaft_torque = 0.0;
+        return;
+    }
+    converter(&p->converter, we, wt, &tp, &tt, &d->dpump_dwe, &d->dturb_dwt);
+    d->pump_torque = tp;
+    d->turbine_torque = tt;
+    d->shaft_torque = tt * ratio * gb->efficiency;
+}
+
+void vd_powertrain_advance(const vd_powertrain_params *p, const vd_model_geom *g,
+                           vd_vehicle_state *s, const vd_drive *d, double throttle, double h)
+{
+    (void)g;
+    const vd_engine_params *e = &p->engine;
+    /* semi-implicit in the converter's pump load */
+    double jeff = e->inertia + h * (d->dpump_dwe > 0.0 ? d->dpump_dwe : 0.0);
+    s->engine_speed += h * (d->engine_torque - d->pump_torque) / jeff;
+    if (s->engine_speed < 0.0)
+        s->engine_speed = 0.0;
+
+    const vd_gearbox_params *gb = &p->gearbox;
+    s->shift_timer += h;
+    if (s->gear <= 0 || s->shift_timer < gb->shift_time)
+        return;
+    double wt = d->turbine_speed;
+    double up = gb->upshift_speed_light + (gb->upshift_speed_full - gb->upshift_speed_light) * throttle;
+    /* kickdown: at more throttle, downshift earlier (higher turbine speed) */
+    double down = gb->downshift_speed * (1.0 + 0.8 * throttle);
+    if (s->gear < gb->n_gears && wt > up) {
+        /* only if the next gear does not land below its downshift point */
+        double next = wt * gb->ratios[s->gear] / gb->ratios[s->gear - 1];
+        if (next > down) {
+            s->gear++;
+            s->shift_timer = 0.0;
+        }
+    } else if (s->gear > 1 && wt < down) {
+        double next = wt * gb->ratios[s->gear - 2] / gb->ratios[s->gear - 1];
+        if (next < up) {
+            s->gear--;
+            s->shift_timer = 0.0;
+        }
+    }
+}
+
+int vd_powertrain_initial_gear(const vd_powertrain_params *p, double wheel_speed)
+{
+    const vd_gearbox_params *gb = &p->gearbox;
+    /* highest gear whose turbine speed stays above the part-load band's
+     * middle, so a cruise starts where the shift schedule would be */
+    double target = 0.5 * (gb->downshift_speed + gb->upshift_speed_light);
+    for (int i = gb->n_gears; i >= 1; i--)
+        if (wheel_speed * gb->ratios[i - 1] * gb->final_drive >= target)
+            return i;
+    return 1;
+}

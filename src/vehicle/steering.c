@@ -1,0 +1,28 @@
+/* vdtest — steering: steering-wheel angle through the column compliance and
+ * the rack (first-order lag, ratio, stop) to the road wheels (Ackermann). */
+#include <math.h>
+
+#include "internal.h"
+
+double vd_steering_step(const vd_vehicle_params *p, vd_vehicle_state *s, double stw_angle,
+                        double kingpin_moment, double h, double *delta_left, double *delta_right)
+{
+    const vd_steering_params *st = &p->steering;
+    /* The kingpin moments (aligning) wind up the column: at the steering
+     * wheel they are kingpin_moment / ratio, twisting it by that / stiffness. */
+    double pinion = stw_angle + kingpin_moment / (st->ratio * st->column_stiffness);
+    double target = pinion / st->ratio;
+    if (target > st->max_wheel_angle)
+        target = st->max_wheel_angle;
+    if (target < -st->max_wheel_angle)
+        target = -st->max_wheel_angle;
+    /* implicit first-order lag */
+    double a = h / (st->time_constant + h);
+    s->rack_angle += a * (target - s->rack_angle);
+    double d = s->rack_angle;
+    /* Ackermann: k = ackermann * track / (2 wheelbase) */
+    double T = tan(d), k = st->ackermann * p->track_front / (2.0 * p->wheelbase);
+    *delta_left = atan(T / (1.0 - k * T));
+    *delta_right = atan(T / (1.0 + k * T));
+    return d;
+}

@@ -1,0 +1,117 @@
+#!/usr/bin/env bats
+# vdtest CLI basics: help, version, usage errors, signals.
+bats_require_minimum_version 1.5.0
+
+setup() {
+    : "${VDTEST:?set VDTEST to the vdtest binary (make cli does)}"
+    cd "$BATS_TEST_TMPDIR"
+}
+
+@test "--help prints the usage on stdout, exit 0" {
+    run --separate-stderr "$VDTEST" --help
+    [ "$status" -eq 0 ]
+    [[ "$output" == usage:\ vdtest* ]]
+    for cmd in run validate signals bench; do
+        [[ "$output" == *"  $cmd "* ]]
+    done
+    [ -z "$stderr" ]
+}
+
+@test "help, -h and 'help' alone are the same" {
+    run --separate-stderr "$VDTEST" --help
+    local want="$output"
+    run --separate-stderr "$VDTEST" -h
+    [ "$status" -eq 0 ]
+    [ "$output" = "$want" ]
+    run --separate-stderr "$VDTEST" help
+    [ "$status" -eq 0 ]
+    [ "$output" = "$want" ]
+}
+
+@test "CMD --help and help CMD print the command's usage, exit 0" {
+    for cmd in run validate signals bench; do
+        run --separate-stderr "$VDTEST" "$cmd" --help
+        [ "$status" -eq 0 ]
+        [[ "$output" == "usage: vdtest $cmd"* ]]
+        local a="$output"
+        run --separate-stderr "$VDTEST" help "$cmd"
+        [ "$status" -eq 0 ]
+        [ "$output" = "$a" ]
+    done
+}
+
+@test "run --help lists every option" {
+    run "$VDTEST" run --help
+    [ "$status" -eq 0 ]
+    for opt in --output --set --format --rate --dt --help; do
+        [[ "$output" == *"$opt"* ]]
+    done
+}
+
+@test "--version: vdtest 0.1.0 (git HASH, COMPILER)" {
+    run --separate-stderr "$VDTEST" --version
+    [ "$status" -eq 0 ]
+    [[ "$output" =~ ^vdtest\ 0\.1\.0\ \(git\ [0-9a-z]+,\ (gcc|clang)\ [0-9][^\)]*\)$ ]]
+}
+
+@test "no arguments: usage on stderr, exit 2" {
+    run --separate-stderr "$VDTEST"
+    [ "$status" -eq 2 ]
+    [ -z "$output" ]
+    [[ "$stderr" == *usage:* ]]
+}
+
+@test "unknown command: message on stderr, exit 2" {
+    run --separate-stderr "$VDTEST" frobnicate
+    [ "$status" -eq 2 ]
+    [ -z "$output" ]
+    [[ "$stderr" == *"unknown command 'frobnicate'"* ]]
+    run --separate-stderr "$VDTEST" help frobnicate
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"frobnicate"* ]]
+}
+
+@test "unknown global option: exit 2" {
+    run --separate-stderr "$VDTEST" --frobnicate
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"unknown option '--frobnicate'"* ]]
+}
+
+@test "unknown option of a command: exit 2 and a pointer to --help" {
+    for cmd in run validate signals bench; do
+        run --separate-stderr "$VDTEST" "$cmd" --frobnicate
+        [ "$status" -eq 2 ]
+        [ -z "$output" ]
+        [[ "$stderr" == *"vdtest $cmd: unknown option '--frobnicate'"* ]]
+        [[ "$stderr" == *"vdtest $cmd --help"* ]]
+    done
+}
+
+@test "an option without its value: exit 2" {
+    run --separate-stderr "$VDTEST" run --dt
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"'--dt' needs a value"* ]]
+    run --separate-stderr "$VDTEST" run -o
+    [ "$status" -eq 2 ]
+    [ ! -e out ]
+}
+
+@test "signals: a table with a header and name, unit, description per row" {
+    run --separate-stderr "$VDTEST" signals
+    [ "$status" -eq 0 ]
+    [[ "${lines[0]}" =~ ^NAME\ +UNIT\ +DESCRIPTION$ ]]
+    [ "${#lines[@]}" -gt 20 ]
+    # the thesis-style names the design asks for
+    for sig in timer vx vy ax ay yaw_vel stw_angle gear Fz_FL Fx_RR; do
+        printf '%s\n' "${lines[@]}" | grep -q "^$sig "
+    done
+    # every row has at least three fields
+    for ((i = 1; i < ${#lines[@]}; i++)); do
+        [ "$(echo "${lines[$i]}" | awk '{print NF}')" -ge 3 ]
+    done
+}
+
+@test "signals takes no arguments" {
+    run --separate-stderr "$VDTEST" signals extra
+    [ "$status" -eq 2 ]
+}

@@ -1,0 +1,229 @@
+#!/usr/bin/env bats
+# vdtest run end to end: outputs, formats, options, overrides, bad input.
+bats_require_minimum_version 1.5.0
+
+setup() {
+    : "${VDTEST:?set VDTEST to the vdtest binary (make cli does)}"
+    SRC="$(cd "$BATS_TEST_DIRNAME/../.." && pwd)"
+    BRAKING="$SRC/scenarios/braking-100-0-abs.yaml"
+    cd "$BATS_TEST_TMPDIR"
+}
+
+# json FILE EXPR: evaluate a Python expression on the parsed JSON (as j)
+json() {
+    python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"
+}
+
+# a private copy of scenarios/ and vehicles/ (scenarios name their vehicle
+# by a path relative to themselves)
+copy_inputs() {
+    cp -r "$SRC/scenarios" "$SRC/vehicles" "$BATS_TEST_TMPDIR/"
+}
+
+@test "run writes trace.csv.gz and summary.json into out/<scenario>/" {
+    run --separate-stderr "$VDTEST" run "$BRAKING"
+    [ "$status" -eq 0 ] || [ "$status" -eq 1 ]
+    [ -f out/braking-100-0-abs/trace.csv.gz ]
+    [ -f out/braking-100-0-abs/summary.json ]
+    # nothing half-written left behind
+    [ -z "$(find out -name '*.tmp.*')" ]
+    # the one-line result on stderr, nothing on stdout
+    [ -z "$output" ]
+    [[ "$stderr" =~ ^braking-100-0-abs:\ (pass|fail) ]]
+    [[ "$stderr" == *"stopping_distance_m="* ]]
+    [[ "$stderr" == *"simulated"*"CPU"*"real time) -> out/braking-100-0-abs/" ]]
+}
+
+@test "trace: header = vdtest signals, units line, rows = sim time x rate + 1" {
+    run "$VDTEST" run "$BRAKING" -o o
+    [ "$status" -le 1 ]
+    names="$("$VDTEST" signals | tail -n +2 | awk '{print $1}' | paste -sd, -)"
+    units="$("$VDTEST" signals | tail -n +2 | awk '{print $2}' | paste -sd, -)"
+    [ "$(zcat o/trace.csv.gz | sed -n 1p)" = "$names" ]
+    [ "$(zcat o/trace.csv.gz | sed -n 2p)" = "$units" ]
+    rows=$(($(zcat o/trace.csv.gz | wc -l) - 2))
+    want="$(json o/summary.json 'round(j["sim_time_s"] * j["output_rate_hz"]) + 1')"
+    echo "rows=$rows want=$want"
+    [ "$rows" -ge $((want - 1)) ] && [ "$rows" -le $((want + 1)) ]
+    # every row has as many fields as the header, values are numbers
+    ncol=$(echo "$names" | awk -F, '{print NF}')
+    zcat o/trace.csv.gz | tail -n +3 | awk -F, -v n="$ncol" 'NF != n { exit 1 }'
+    zcat o/trace.csv.gz | sed -n 3p | python3 -c 'import sys; [float(x) for x in sys.stdin.read().strip().split(",")]'
+    # the first column is the time, starting at 0, 7 significant digits at most
+    [ "$(zcat o/trace.csv.gz | sed -n 3p | cut -d, -f1)" = "0" ]
+    zcat o/trace.csv.gz | tail -n +3 | python3 -c '
+import sys
+for line in sys.stdin:
+    for f in line.strip().split(","):
+        digits = f.split("e")[0].lstrip("-").replace(".", "").strip("0")
+        assert len(digits) <= 7, f'
+}
+
+@test "summary.json parses and has every documented key" {
+    run "$VDTEST" run "$BRAKING" -o o
+    [ "$status" -le 1 ]
+    python3 -m json.tool o/summary.json >/dev/null
+    for k in scenario vehicle verdict reason kpis sim_time_s cpu_time_s realtime_factor steps \
+             vdtest_version git_hash compiler cflags dt_s output_rate_hz format overrides inputs; do
+        [ "$(json o/summary.json "'$k' in j")" = True ] || { echo "missing $k"; false; }
+    done
+    [ "$(json o/summary.json 'j["scenario"]')" = braking-100-0-abs ]
+    [[ "$(json o/summary.json 'j["verdict"]')" =~ ^(pass|fail)$ ]]
+    [ "$(json o/summary.json 'j["format"]')" = csv.gz ]
+    [ "$(json o/summary.json 'j["vdtest_version"]')" = 0.1.0 ]
+    [ "$(json o/summary.json 'j["overrides"]')" = "[]" ]
+    [ "$(json o/summary.json 'isinstance(j["kpis"]["stopping_distance_m"], (int, float))')" = True ]
+    [ "$(json o/summary.json 'j["steps"] > 0')" = True ]
+    [ "$(json o/summary.json 'abs(j["dt_s"] * j["steps"] - j["sim_time_s"]) < 1e-6')" = True ]
+    # the input hashes are the files' SHA-256
+    [ "$(json o/summary.json 'j["inputs"]["scenario"]["sha256"]')" = "$(sha256sum "$BRAKING" | cut -d' ' -f1)" ]
+    veh="$(json o/summary.json 'j["inputs"]["vehicle"]["path"]')"
+    [ -f "$veh" ]
+    [ "$(json o/summary.json 'j["inputs"]["vehicle"]["sha256"]')" = "$(sha256sum "$veh" | cut -d' ' -f1)" ]
+}
+
+@test "exit code follows the verdict" {
+    run "$VDTEST" run "$BRAKING" -o o
+    verdict="$(json o/summary.json 'j["verdict"]')"
+    if [ "$verdict" = pass ]; then [ "$status" -eq 0 ]; else [ "$status" -eq 1 ]; fi
+}
+
+@test "--format csv writes trace.csv with the same text as the csv.gz" {
+    run "$VDTEST" run "$BRAKING" -o o
+    [ "$status" -le 1 ]
+    run "$VDTEST" run "$BRAKING" -o c --format csv
+    [ "$status" -le 1 ]
+    [ -f c/trace.csv ]
+    [ ! -e c/trace.csv.gz ]
+    [ "$(json c/summary.json 'j["format"]')" = csv ]
+    cmp <(zcat o/trace.csv.gz) c/trace.csv
+}
+
+@test "switching the format replaces the other trace file" {
+    run "$VDTEST" run "$BRAKING" -o o
+    [ -f o/trace.csv.gz ]
+    run "$VDTEST" run "$BRAKING" -o o --format=csv
+    [ -f o/trace.csv ]
+    [ ! -e o/trace.csv.gz ]
+}
+
+@test "-o DIR creates nested directories" {
+    run "$VDTEST" run "$BRAKING" -o deep/er/dir/
+    [ "$status" -le 1 ]
+    [ -f deep/er/dir/trace.csv.gz ]
+    [ -f deep/er/dir/summary.json ]
+    [ ! -e out ]
+}
+
+@test "--rate and --dt accept units and are recorded" {
+    run --separate-stderr "$VDTEST" run "$BRAKING" -o o --rate "50 Hz" --dt "0.5 ms"
+    [ "$status" -le 1 ]
+    [ "$(json o/summary.json 'j["output_rate_hz"] == 50')" = True ]
+    [ "$(json o/summary.json 'j["dt_s"] == 0.0005')" = True ]
+    rows=$(($(zcat o/trace.csv.gz | wc -l) - 2))
+    want="$(json o/summary.json 'round(j["sim_time_s"] * 50) + 1')"
+    [ "$rows" -ge $((want - 1)) ] && [ "$rows" -le $((want + 1)) ]
+    # second row of the trace is 1/50 s
+    [ "$(zcat o/trace.csv.gz | sed -n 4p | cut -d, -f1)" = "0.02" ]
+}
+
+@test "bad --dt, --rate, --format: exit 2, nothing written" {
+    for args in "--dt 5ms" "--dt 0.01ms" "--dt 0" "--dt fast" "--dt 3kg" \
+                "--rate 0" "--rate -5" "--rate 2000Hz" "--dt 0.1ms --rate 20000Hz" "--rate 300Hz" \
+                "--format xml"; do
+        # shellcheck disable=SC2086
+        run --separate-stderr "$VDTEST" run "$BRAKING" -o o $args
+        echo "$args -> $status: $stderr"
+        [ "$status" -eq 2 ]
+        [ -n "$stderr" ]
+        [ ! -e o ]
+    done
+}
+
+@test "--set changes the physics: 50 km/h stops in about (50/100)^2 of the distance" {
+    run "$VDTEST" run "$BRAKING" -o fast
+    [ "$status" -le 1 ]
+    run "$VDTEST" run "$BRAKING" -o slow --set maneuver.initial_speed=50km/h
+    [ "$status" -le 1 ]
+    d100="$(json fast/summary.json 'j["kpis"]["stopping_distance_m"]')"
+    d50="$(json slow/summary.json 'j["kpis"]["stopping_distance_m"]')"
+    echo "d100=$d100 d50=$d50"
+    python3 -c "import sys; r=$d50/$d100; print(r); sys.exit(0 if abs(r/0.25-1) < 0.15 else 1)"
+    [ "$(json slow/summary.json 'j["overrides"]')" = "['maneuver.initial_speed=50km/h']" ]
+}
+
+@test "--set with a wrong path: exit 2, message names it, nothing written" {
+    run --separate-stderr "$VDTEST" run "$BRAKING" -o o --set vehicle.no_such_thing=1
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"vehicle.no_such_thing"* ]]
+    [ ! -e o ]
+    run --separate-stderr "$VDTEST" run "$BRAKING" -o o --set novalue
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"PATH=VALUE"* ]]
+    [ ! -e o ]
+}
+
+@test "unknown key in a scenario: exit 2, FILE:LINE:COL:, no output directory" {
+    copy_inputs
+    bad="$BATS_TEST_TMPDIR/scenarios/bad.yaml"
+    cp scenarios/braking-100-0-abs.yaml "$bad"
+    printf 'bogus_key: 1\n' >>"$bad"
+    line=$(wc -l <"$bad")
+    run --separate-stderr "$VDTEST" run "$bad"
+    [ "$status" -eq 2 ]
+    [ -z "$output" ]
+    [[ "$stderr" =~ bad\.yaml:$line:1:\  ]]
+    [[ "$stderr" == *bogus_key* ]]
+    [ ! -e out ]
+    run --separate-stderr "$VDTEST" run "$bad" -o somewhere
+    [ "$status" -eq 2 ]
+    [ ! -e somewhere ]
+}
+
+@test "a scenario copied elsewhere finds its vehicle relative to itself" {
+    copy_inputs
+    run --separate-stderr "$VDTEST" run scenarios/braking-100-0-abs.yaml -o o
+    [ "$status" -le 1 ]
+    [ -f o/summary.json ]
+}
+
+@test "missing scenario file: exit 2, message names it, nothing written" {
+    run --separate-stderr "$VDTEST" run no/such/scenario.yaml
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"no/such/scenario.yaml"* ]]
+    [ ! -e out ]
+}
+
+@test "two scenarios in one run: usage error" {
+    run --separate-stderr "$VDTEST" run "$BRAKING" "$BRAKING"
+    [ "$status" -eq 2 ]
+    [ ! -e out ]
+}
+
+@test "unwritable output location: exit 3, message names the path" {
+    echo x >afile
+    run --separate-stderr "$VDTEST" run "$BRAKING" -o afile/sub
+    [ "$status" -eq 3 ]
+    [[ "$stderr" == *"afile/sub"* ]]
+}
+
+@test "no scenario: the embedded demo runs" {
+    run --separate-stderr "$VDTEST" run
+    [ "$status" -le 1 ]
+    [ "$(ls out)" = braking-100-0-abs ]
+    [ -f out/braking-100-0-abs/trace.csv.gz ]
+    [[ "$(json out/braking-100-0-abs/summary.json 'j["inputs"]["scenario"]["path"]')" == embedded:* ]]
+    # the embedded bytes are the file's bytes
+    [ "$(json out/braking-100-0-abs/summary.json 'j["inputs"]["scenario"]["sha256"]')" = "$(sha256sum "$BRAKING" | cut -d' ' -f1)" ]
+}
+
+@test "every shipped scenario runs to a verdict (exit 0 or 1)" {
+    for f in "$SRC"/scenarios/*.yaml; do
+        name="$(basename "$f" .yaml)"
+        run --separate-stderr "$VDTEST" run "$f" -o "o/$name"
+        echo "$name: $status $stderr"
+        [ "$status" -le 1 ]
+        [ -f "o/$name/trace.csv.gz" ]
+        python3 -m json.tool "o/$name/summary.json" >/dev/null
+    done
+}

@@ -1,0 +1,169 @@
+# The "standard sports utility car" of the VEDYNA paper (seed 000, section 5):
+# 1600 kg, wheelbase 2.6 m, track 1.5 m, CG 0.67 m above ground. The paper
+# gives nothing else; the rest is a compact SUV of its time (Honda CR-V II /
+# Toyota RAV4 II class: 2.0-2.4 l petrol, 4-speed automatic, part-time-rear
+# AWD, soft suspension), with the reasoning per value. The paper's overloaded
+# car is the same file with cg_height 0.90 m ("same suspension tuning, CG
+# 0.23 m higher"): `--set vehicle.cg_height=0.90`.
+# Units: a number without a unit is SI.
+name: suv-1600
+description: VEDYNA paper's standard sports utility car (1600 kg, L 2.6 m, t 1.5 m, h 0.67 m)
+
+mass: 1600 kg                # paper: "The vehicle mass is 1600 kg"
+cg_height: 0.67 m            # paper: "center of gravity is 0.67 m above the ground"
+wheelbase: 2.6 m             # paper: "the wheel base is 2.6 m"
+cg_to_front_axle: 1.17 m     # 55 % of the weight on the front axle, usual for transverse-engine SUVs
+track_front: 1.5 m           # paper: "the wheel track is 1.5 m"
+track_rear: 1.5 m            # paper gives one track for both axles
+
+inertia:                     # sprung mass (1400 kg) about its own CG
+  roll: 650 kg*m^2           # taller body than a sedan: CJME 2021 gives 701 for 1430 kg; SUVs 600-800
+  pitch: 2400 kg*m^2         # radius of gyration ~0.4 L
+  yaw: 2600 kg*m^2           # CJME 2021: 2059 at 1430 kg with a shorter wheelbase; ~1.08 Iyy
+  xz: 0 kg*m^2               # estimate
+
+dimensions:
+  length: 4.45 m             # compact SUV (CR-V II 4.57 m, RAV4 II 4.25 m)
+  width: 1.78 m              # track 1.5 m + tire width + body overhang
+  front_overhang: 0.85 m
+  rear_overhang: 1.00 m
+
+suspension:
+  front:
+    spring_rate: 24 kN/m           # soft SUV ride: ~1.2 Hz body bounce with the tire in series
+    damper_bump: 2200 N*s/m        # ~0.3 of critical at the body mode; rebound ~1.6 x bump
+    damper_rebound: 3500 N*s/m
+    bump_stop_gap: 0.09 m          # longer SUV travel
+    bump_stop_rate: 250 kN/m
+    rebound_stop_gap: 0.11 m
+    rebound_stop_rate: 250 kN/m
+    anti_roll_bar: 14 kN*m/rad     # with the springs and tires ~64 kN*m/rad in all: ~9 deg/g roll gradient (soft SUV)
+    roll_center_height: 0.09 m     # McPherson
+    unsprung_mass: 50 kg           # 17" wheel and tire, knuckle, brake, half-shafts
+    wheel_inertia: 1.4 kg*m^2      # larger wheel + driveline share (REFERENCE: 1.7 BMW incl. drivetrain)
+  rear:
+    spring_rate: 22 kN/m
+    damper_bump: 2000 N*s/m
+    damper_rebound: 3200 N*s/m
+    bump_stop_gap: 0.10 m
+    bump_stop_rate: 250 kN/m
+    rebound_stop_gap: 0.12 m
+    rebound_stop_rate: 250 kN/m
+    anti_roll_bar: 6 kN*m/rad
+    roll_center_height: 0.11 m     # double wishbone rear
+    unsprung_mass: 50 kg
+    wheel_inertia: 1.3 kg*m^2
+
+tires:                       # 235/65 R17 104 all-season; TMeasy generic passenger-car set (REFERENCE.md s.1)
+  front: &tire
+    radius: 0.369 m          # 17" rim 0.2159 m + 0.65 x 0.235 m sidewall
+    width: 0.235 m
+    fz_nom: 4000 N           # close to the static wheel loads (4.3 kN front, 3.5 kN rear)
+    cz: 250 kN/m             # larger section, 2.3 bar
+    dz: 250 N*s/m
+    cx: 225 kN/m             # 0.9 cz
+    dx: 500 N*s/m
+    cy: 200 kN/m             # 0.8 cz
+    dy: 500 N*s/m
+    mu_nom: 1.0
+    dfx0_1: 18.676           # GuessPassCar70Par per-load values (REFERENCE.md s.1)
+    dfx0_2: 20.176
+    sxm_1: 0.17
+    sxm_2: 0.15
+    fxm_1: 1.1205
+    fxm_2: 1.072
+    sxs_1: 0.90
+    sxs_2: 0.95
+    fxs_1: 0.8766
+    fxs_2: 0.8245
+    dfy0_1: 14.986
+    dfy0_2: 10.051
+    sym_1: 0.182
+    sym_2: 0.245
+    fym_1: 1.0084
+    fym_2: 0.900
+    sys_1: 0.825
+    sys_2: 0.913
+    fys_1: 0.839
+    fys_2: 0.768
+    ntrail0_1: 0.178
+    ntrail0_2: 0.19
+    sy0_1: 0.191
+    sy0_2: 0.257
+    sye_1: 0.825
+    sye_2: 0.913
+    contact_length: 0.16 m   # longer footprint of the taller tire
+    rolling_resistance: 0.012  # all-season SUV tire
+    v_n: 0.01 m/s
+  rear: *tire
+
+steering:
+  ratio: 17.0                # SUVs run slightly slower racks than sedans
+  ackermann: 0.5
+  max_wheel_angle: 35 deg
+  column_stiffness: 1500 N*m/rad
+  caster_trail: 0.025 m
+  time_constant: 0.02 s
+
+powertrain:
+  layout: awd                # on-demand AWD of the class, modelled as a fixed split
+  front_share: 0.6
+  engine:                    # 2.4 l four-cylinder, ~118 kW / 220 N*m (RAV4 II / CR-V II 2.4 class)
+    full_load:
+      - [800 rpm, 140 N*m]
+      - [1000 rpm, 165 N*m]
+      - [2000 rpm, 200 N*m]
+      - [3000 rpm, 212 N*m]
+      - [4000 rpm, 220 N*m]
+      - [5000 rpm, 210 N*m]
+      - [5800 rpm, 194 N*m]  # 118 kW at 5800 rpm
+      - [6300 rpm, 165 N*m]
+    drag:
+      - [800 rpm, -15 N*m]
+      - [6300 rpm, -45 N*m]
+    idle_speed: 750 rpm
+    max_speed: 6300 rpm
+    inertia: 0.20 kg*m^2
+  converter:                 # stall ~2300 rpm at ~205 N*m
+    k_factor:
+      - [0.00, 16.5]
+      - [0.50, 17.0]
+      - [0.80, 19.5]
+      - [0.90, 24.0]
+      - [0.95, 36.0]
+      - [1.00, 1000]
+    torque_ratio:
+      - [0.00, 2.00]
+      - [0.50, 1.55]
+      - [0.80, 1.15]
+      - [0.90, 1.00]
+      - [1.00, 1.00]
+    turbine_inertia: 0.05 kg*m^2
+  gearbox:                   # 4-speed automatic of the period (ratios typical of the class)
+    ratios: [2.85, 1.55, 1.00, 0.71]
+    final_drive: 4.4
+    efficiency: 0.90         # includes the transfer case
+    upshift_speed_full: 5800 rpm
+    upshift_speed_light: 2200 rpm
+    downshift_speed: 1100 rpm      # below the turbine speed after a light upshift 1-2 (1196 rpm): no hunting
+    shift_time: 0.5 s
+
+brakes:
+  max_pressure: 150 bar
+  max_torque: 9500 N*m       # ~1.6 x what 1 g needs at r = 0.37 m (5.8 kN*m): the wheels can lock
+  front_share: 0.7           # thesis Table 4.1 distribution, usual for front-heavy cars
+  time_constant: 0.03 s
+
+abs:
+  enabled: true
+  target_slip: 0.15          # thesis Table 4.1 values
+  kp: 10
+  ki: 2
+  min_speed: 2 m/s
+
+aero:
+  drag_coefficient: 0.40     # boxy SUV of the period
+  frontal_area: 2.6 m^2      # 0.85 x 1.78 m x 1.70 m
+  lift_front: 0.0
+  lift_rear: 0.0
+  air_density: 1.2 kg/m^3
