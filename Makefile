@@ -19,7 +19,7 @@ CFLAGS  ?=
 ALLCFLAGS = $(CSTD) $(OPT) $(WARN) $(FPFLAGS) $(SAN) -g $(CFLAGS)
 CPPFLAGS = -Iinclude -I$(BUILD)/gen -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
 LDLIBS   = -lyaml -lz -lm
-GIT_HASH := $(shell git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
+GIT_HASH := $(shell git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)$(shell git diff --quiet HEAD 2>/dev/null || echo -dirty)
 
 SRC      := $(sort $(wildcard src/*.c src/*/*.c))
 SRC      := $(filter-out src/main.c src/tools/%,$(SRC))
@@ -29,7 +29,7 @@ TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 EMBED    := $(sort $(wildcard scenarios/*.yaml vehicles/*.yaml))
 DEMO     := scenarios/braking-100-0-abs.yaml
 
-.PHONY: all check unit cli asan bench demo clean deps format
+.PHONY: all check unit cli asan clang bench demo clean deps format FORCE
 
 all: $(BUILD)/vdtest
 
@@ -43,11 +43,18 @@ $(BUILD)/obj/%.o: %.c $(wildcard include/vdtest/*.h) tests/test.h Makefile
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c -o $@ $<
 
-# version.c records the compiler flags and commit in every summary.
-$(BUILD)/obj/src/version.o: src/version.c include/vdtest/version.h Makefile
+# version.c records the compiler flags and commit in every summary; the
+# stamp changes (and version.o is rebuilt) whenever the commit or flags do.
+$(BUILD)/gen/buildinfo.stamp: FORCE
+	@mkdir -p $(dir $@)
+	@echo '$(GIT_HASH) $(CC) $(ALLCFLAGS)' | cmp -s - $@ || echo '$(GIT_HASH) $(CC) $(ALLCFLAGS)' > $@
+
+$(BUILD)/obj/src/version.o: src/version.c include/vdtest/version.h $(BUILD)/gen/buildinfo.stamp
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -DVD_BUILD_FLAGS='"$(ALLCFLAGS)"' \
 	    -DVD_GIT_HASH='"$(GIT_HASH)"' -c -o $@ $<
+
+FORCE:
 
 $(BUILD)/embed: src/tools/embed.c
 	@mkdir -p $(dir $@)
@@ -73,6 +80,10 @@ cli: $(BUILD)/vdtest
 asan:
 	$(MAKE) BUILD=build/asan OPT=-O1 \
 	    SAN='-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer' check
+
+# The same tree built and tested with clang (warnings are errors there too).
+clang:
+	$(MAKE) BUILD=build/clang CC=clang check
 
 bench: $(BUILD)/vdtest
 	$(BUILD)/vdtest bench

@@ -64,7 +64,10 @@ int main(int argc, char **argv)
     if (strcmp(a, "help") == 0) {
         const struct command *c = find(argv[2]);
         if (!c || argc > 3) {
-            fprintf(stderr, "vdtest help: unknown command '%s'\n", argv[2]);
+            if (c)
+                fprintf(stderr, "vdtest help: one command at a time\n");
+            else
+                fprintf(stderr, "vdtest help: unknown command '%s'\n", argv[2]);
             usage(stderr);
             return VD_EXIT_USAGE;
         }

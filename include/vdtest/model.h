@@ -39,6 +39,7 @@ typedef struct vd_vehicle_state {
     int gear;             /* 1..n (0 = neutral) */
     double shift_timer;   /* time since the last shift [s] */
     double rack_angle;    /* mean road-wheel angle state [rad] */
+    double brake_time;    /* time since the brake pedal was applied [s] */
 } vd_vehicle_state;
 
 typedef struct vd_vehicle_inputs {
@@ -76,6 +77,15 @@ typedef struct vd_vehicle_out {
     double total_fz;      /* sum of wheel loads [N] */
 } vd_vehicle_out;
 
+/* The load laws as polynomials in Fz, prepared once per run:
+ * degressive Y = Fz (a + b Fz), linear Y = c + d Fz. */
+typedef struct vd_tire_coef {
+    double da[6], db[6]; /* dFx0, FxM, FxS, dFy0, FyM, FyS */
+    double lc[7], ld[7]; /* sxM, sxS, syM, syS, (n/L)0, sy0, syE */
+    double mu_nom;
+    double len_per_sqrt_fz; /* contact length / sqrt(Fn) */
+} vd_tire_coef;
+
 /* Derived, constant per run (computed once from the parameters). */
 typedef struct vd_model_geom {
     double ms;                    /* sprung mass [kg] */
@@ -89,7 +99,8 @@ typedef struct vd_model_geom {
     double brake_gain[VD_NWHEEL]; /* torque per pressure [N m/Pa] */
     double iw[VD_NWHEEL];         /* spin inertia [kg m^2] */
     double drive_share[VD_NWHEEL];/* fraction of driveshaft torque per wheel [-] */
-    double m66_const[6][6];       /* chassis part of the mass matrix at zeta = 0 */
+    vd_tire_coef tc[2];           /* tire load laws per axle */
+    double cg_offset[3];          /* total CG - sprung CG at rest, body axes [m] */
 } vd_model_geom;
 
 /* Factorised reduced mass matrix, refreshed when a carrier has moved by
@@ -114,6 +125,10 @@ typedef struct vd_model {
     vd_vehicle_state s;
     vd_vehicle_out out;
     vd_mass_cache mc;
+    /* rotation matrix (body -> inertial) and sin/cos of roll and pitch for
+     * the angles in rot_ang; recomputed when s.ang differs */
+    double rot_ang[3], rot[3][3], rot_trig[4];
+    int rot_valid;
 } vd_model;
 
 /* Slip angle from the contact velocities (ISO 8855 sign: positive when the

@@ -77,11 +77,18 @@ typedef struct vd_external_params {
 
 typedef enum vd_format { VD_FMT_CSV_GZ = 0, VD_FMT_CSV = 1 } vd_format;
 
+#define VD_MAX_SIGNALS 128
+
 typedef struct vd_sim_params {
     double dt;          /* integration step [s], 0.1e-3 .. 2e-3 */
     double duration;    /* maximum simulated time [s] */
     double output_rate; /* trace rows per simulated second [Hz] */
     vd_format format;
+    /* trace columns: indices into the signal table (vdtest signals), in
+     * order; n_signals = 0 means the default set. YAML: simulation.signals,
+     * a list of names, or "all" / "default". */
+    int n_signals;
+    int signals[VD_MAX_SIGNALS];
 } vd_sim_params;
 
 typedef struct vd_criterion {

@@ -47,6 +47,7 @@ typedef struct vd_signal_info {
     const char *name;
     const char *unit;
     const char *description;
+    int in_default; /* part of the default trace (thesis-style core) */
 } vd_signal_info;
 
 int vd_signal_count(void);

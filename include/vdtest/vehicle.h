@@ -149,6 +149,10 @@ typedef struct vd_abs_params {
     double kp;           /* proportional gain [1/slip] */
     double ki;           /* integral gain [1/(slip s)] */
     double min_speed;    /* controller off below this vehicle speed [m/s] */
+    double yaw_moment_rate; /* yaw-moment build-up delay ("GMA"): the front
+                             * wheels' pressure difference may grow at most
+                             * this fast after the pedal is applied [Pa/s];
+                             * 0 = individual control without delay */
 } vd_abs_params;
 
 typedef struct vd_aero_params {

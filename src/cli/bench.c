@@ -28,7 +28,7 @@ static const char usage_text[] =
     "and the trace's share of the CPU time. Single-threaded; pins nothing.\n"
     "\n"
     "Options:\n"
-    "  -n N               runs per scenario and variant (default 20)\n"
+    "  -n, --runs N       runs per scenario and variant (default 20)\n"
     "  --scenario FILE    scenario to time (repeatable; default\n"
     "                     scenarios/step-steer-80.yaml and\n"
     "                     scenarios/braking-100-0-abs.yaml, or the embedded copies\n"

@@ -385,11 +385,14 @@ int vd_cmd_run(int argc, char **argv)
     unlink(c->trace_path);
     char reason[2048];
     if (st == VD_ERR_DIVERGED) {
-        snprintf(reason, sizeof reason, "diverged at t=%.4g s: %s", c->res.fail_time_s,
-                 c->res.fail_state[0] ? c->res.fail_state : err.msg);
+        const char *state = c->res.fail_state[0] ? c->res.fail_state : err.msg;
+        /* the model's message may repeat the time: "t=1.8600 s: tires: ..." */
+        const char *sep = strstr(state, " s: ");
+        if (strncmp(state, "t=", 2) == 0 && sep)
+            state = sep + 4;
+        snprintf(reason, sizeof reason, "diverged at t=%.4g s: %s", c->res.fail_time_s, state);
         fprintf(stderr, "%s: simulation diverged at t=%.4g s: %s; try a smaller --dt\n",
-                c->sc.name, c->res.fail_time_s,
-                c->res.fail_state[0] ? c->res.fail_state : err.msg);
+                c->sc.name, c->res.fail_time_s, state);
         rc = VD_EXIT_INTERNAL;
     } else {
         vd_error_format(&err, reason, sizeof reason);

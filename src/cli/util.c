@@ -49,6 +49,10 @@ void vd_fmt_short(char *buf, size_t n, double v)
         return;
     }
     double a = fabs(v);
+    if (a > 0 && a < 1e-3) {
+        snprintf(buf, n, "%.3g", v);
+        return;
+    }
     int decimals = 0;
     if (a > 0 && a < 100)
         decimals = 2 - (int)floor(log10(a));

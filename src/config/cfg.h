@@ -4,7 +4,7 @@
  *              bounded (size, depth, node count incl. alias expansion)
  *   units.c    "55 km/h" -> SI, unit tables per dimension
  *   errs.c     error collection (all errors, sorted by position),
- *              did-you-mean, path helpers
+ *              did-you-mean, path normalisation
  *   schema.c   the key tables (one per struct) and the binder
  *   load.c     files, embedded files, overrides, the public entry points */
 #ifndef VDTEST_CONFIG_CFG_H
@@ -63,19 +63,6 @@ void cfg_errs_export(cfg_errs *e, vd_errlist *out);
 const char *cfg_suggest(const char *word, const char *const *cand, int n);
 int cfg_edit_distance(const char *a, const char *b);
 
-/* Growing string buffer (messages, lists). Never fails visibly: on
- * allocation failure it keeps what fits. */
-typedef struct cfg_buf {
-    char *s;
-    size_t len, cap;
-} cfg_buf;
-void cfg_buf_addf(cfg_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-void cfg_buf_free(cfg_buf *b);
-static inline const char *cfg_buf_str(const cfg_buf *b)
-{
-    return b->s ? b->s : "";
-}
-
 /* ---- YAML tree ------------------------------------------------------------ */
 typedef enum cfg_nkind { CFG_SCALAR, CFG_SEQ, CFG_MAP } cfg_nkind;
 
@@ -123,10 +110,8 @@ cfg_entry *cfg_map_find(const cfg_node *map, const char *key);
 int cfg_scalar_is(const cfg_node *n, const char *s);
 /* Plain empty, "~", "null": no value. */
 int cfg_scalar_is_null(const cfg_node *n);
-/* "a mapping", "a list", "the quoted string \"x\"", ... for messages. */
+/* "a mapping", "a list", "the string \"x\"", ... for messages. */
 void cfg_node_describe(const cfg_node *n, char *buf, size_t len);
-/* 1 when some node in the subtree came from a --set value. */
-int cfg_node_has_ov_value(const cfg_node *n);
 
 /* ---- units ---------------------------------------------------------------- */
 typedef enum cfg_ures {
@@ -164,15 +149,13 @@ typedef struct cfg_ovctx {
 typedef struct cfg_binder {
     cfg_errs *errs;
     int file;              /* file index for nodes from the file */
-    const char *file_name; /* for messages that name the file (paths) */
     cfg_ovctx ovs;
     int errors;            /* errors reported by this binder */
     /* scenario only */
     int man_type_ok;
     vd_maneuver_type man_type;
     const char *scenario_path; /* to resolve the vehicle path */
-    const cfg_node *vehicle_node;
-    int vehicle_from_ov;       /* vehicle path was given by --set: relative to cwd */
+    const cfg_node *vehicle_node; /* where the vehicle path was given */
 } cfg_binder;
 
 extern const cfg_table cfg_vehicle_table;

@@ -1,4 +1,4 @@
-/* vdtest — config: error collection, did-you-mean, string buffers, paths. */
+/* vdtest — config: error collection, did-you-mean, paths. */
 #include <ctype.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -6,38 +6,6 @@
 #include <string.h>
 
 #include "cfg.h"
-
-/* ---- growing buffer ------------------------------------------------------- */
-void cfg_buf_addf(cfg_buf *b, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    int need = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    if (need < 0)
-        return;
-    if (b->len + (size_t)need + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 64;
-        while (cap < b->len + (size_t)need + 1)
-            cap *= 2;
-        char *s = realloc(b->s, cap);
-        if (!s)
-            return;
-        b->s = s;
-        b->cap = cap;
-    }
-    va_start(ap, fmt);
-    vsnprintf(b->s + b->len, b->cap - b->len, fmt, ap);
-    va_end(ap);
-    b->len += (size_t)need;
-}
-
-void cfg_buf_free(cfg_buf *b)
-{
-    free(b->s);
-    b->s = NULL;
-    b->len = b->cap = 0;
-}
 
 /* ---- errors --------------------------------------------------------------- */
 void cfg_errs_init(cfg_errs *e)

@@ -512,12 +512,11 @@ static int load_tree(loader *l, const char *path, int fi, cfg_binder *atb, const
     return 0;
 }
 
-static void binder_init(cfg_binder *b, loader *l, int fi, const char *name)
+static void binder_init(cfg_binder *b, loader *l, int fi)
 {
     memset(b, 0, sizeof *b);
     b->errs = &l->errs;
     b->file = fi;
-    b->file_name = name;
     b->ovs.file_of_ov = l->file_of_ov;
     b->ovs.n = l->n_ov;
 }
@@ -557,7 +556,7 @@ static void load_vehicle_file(loader *l, const char *path, int rank, cfg_binder 
         return;
     apply_overrides(l, t.root, 1, path);
     cfg_binder b;
-    binder_init(&b, l, fi, path);
+    binder_init(&b, l, fi);
     cfg_bind_vehicle(&b, t.root, veh);
     if (b.errors == 0) {
         vd_error e;
@@ -600,7 +599,7 @@ vd_status vd_config_load(const char *scenario_path, const vd_override *ov, int n
         return finish(&l, errs);
     apply_overrides(&l, t.root, 0, path);
     cfg_binder b;
-    binder_init(&b, &l, fi, path);
+    binder_init(&b, &l, fi);
     b.scenario_path = path;
     sc->vehicle_path[0] = '\0';
     cfg_bind_scenario(&b, t.root, sc);

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "cfg.h"
+#include "vdtest/sim.h"
 #include "vdtest/maneuver.h"
 
 #define PI 3.14159265358979323846
@@ -138,9 +139,10 @@ static void list_names(const char *const *names, int n, char *buf, size_t len)
     }
 }
 
-/* "unknown key 'x' in WHERE (did you mean 'y'?)" or "(valid keys: ...)". */
-static void unknown_key_text(const cfg_table *t, const char *key, const char *where, char *buf,
-                             size_t n)
+/* "unknown key 'x' in WHERE (did you mean 'y'?)" or "(valid keys: ...)".
+ * Returns the suggested key name (the table's string) or NULL. */
+static const char *unknown_key_text(const cfg_table *t, const char *key, const char *where,
+                                    char *buf, size_t n)
 {
     const char *names[MAX_KEYS];
     int nn;
@@ -153,6 +155,7 @@ static void unknown_key_text(const cfg_table *t, const char *key, const char *wh
         list_names(names, nn, list, sizeof list);
         snprintf(buf, n, "unknown key '%.80s' in %s (valid keys: %s)", key, where, list);
     }
+    return s;
 }
 
 /* ---- scalars --------------------------------------------------------------- */
@@ -473,6 +476,10 @@ static void bind_map(cfg_binder *b, const cfg_table *t, cfg_node *n, void *base,
         cfg_bind_error(b, n, "%s: expected a mapping, found %s", path[0] ? path : where, what);
         return;
     }
+    /* A missing required key that an unknown key's "did you mean" already
+     * names is not reported twice. */
+    const char *suggested[MAX_KEYS];
+    int nsug = 0;
     for (int i = 0; i < n->n; i++) {
         const cfg_entry *e = &n->e[i];
         if (e->dup)
@@ -488,10 +495,18 @@ static void bind_map(cfg_binder *b, const cfg_table *t, cfg_node *n, void *base,
             known = cfg_scalar_is(e->key, t->keys[j].name);
         if (!known) {
             char msg[1024];
-            if (memchr(e->key->text, '\0', e->key->len))
+            if (b->errs->n >= CFG_MAX_STORED_ERRORS) {
+                /* only counted from here on: skip the did-you-mean search */
+                cfg_bind_error(b, e->key, "unknown key in %s", where);
+                continue;
+            }
+            if (memchr(e->key->text, '\0', e->key->len)) {
                 snprintf(msg, sizeof msg, "unknown key with a NUL byte in %s", where);
-            else
-                unknown_key_text(t, e->key->text, where, msg, sizeof msg);
+            } else {
+                const char *sg = unknown_key_text(t, e->key->text, where, msg, sizeof msg);
+                if (sg && nsug < MAX_KEYS)
+                    suggested[nsug++] = sg;
+            }
             cfg_bind_error(b, e->key, "%s", msg);
         }
     }
@@ -499,7 +514,10 @@ static void bind_map(cfg_binder *b, const cfg_table *t, cfg_node *n, void *base,
         const cfg_key *k = &t->keys[j];
         cfg_entry *e = cfg_map_find(n, k->name);
         if (!e) {
-            if (k->required)
+            int named = 0;
+            for (int i = 0; i < nsug && !named; i++)
+                named = suggested[i] == k->name;
+            if (k->required && !named)
                 cfg_bind_error(b, n, "missing required key '%s' in %s", k->name, where);
             continue;
         }
@@ -740,6 +758,7 @@ static const cfg_key abs_keys[] = {
     NUM(AP, kp, VD_DIM_NONE, R_CC(0, 1e6)),
     NUM(AP, ki, VD_DIM_FREQ, R_CC(0, 1e6)),
     NUM(AP, min_speed, VD_DIM_SPEED, SPEED_MAX),
+    NUM(AP, yaw_moment_rate, VD_DIM_NONE, R_CC(0, 1e9)), /* Pa/s */
 };
 static const cfg_table t_abs = TABLE(abs_keys);
 
@@ -849,7 +868,6 @@ static void bind_vehicle_path(cfg_binder *b, const cfg_key *k, cfg_node *n, void
         return;
     }
     b->vehicle_node = n;
-    b->vehicle_from_ov = n->ov >= 0;
 }
 
 /* Friction zone as written: mu sets both sides. */
@@ -879,6 +897,7 @@ static void bind_zones(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
         return;
     }
     vd_friction_zone z[VD_MAX_ZONES];
+    int valid[VD_MAX_ZONES] = {0};
     int bad = 0;
     for (int i = 0; i < n->n; i++) {
         cfg_node *zn = n->e[i].val;
@@ -922,11 +941,13 @@ static void bind_zones(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
             bad = 1;
             continue;
         }
-        for (int j = 0; j < i && !bad; j++)
-            if (z[i].from < z[j].to && z[j].from < z[i].to) {
+        valid[i] = 1;
+        for (int j = 0; j < i; j++)
+            if (valid[j] && z[i].from < z[j].to && z[j].from < z[i].to) {
                 cfg_bind_error(b, zn, "%s: overlaps %s[%d] (%.6g..%.6g m)", zp, path, j,
                                z[j].from, z[j].to);
                 bad = 1;
+                break;
             }
     }
     if (bad)
@@ -984,7 +1005,10 @@ static void bind_criteria(cfg_binder *b, const cfg_key *k, cfg_node *n, void *ba
             for (int j = 0; j < nk && !found; j++)
                 found = strcmp(kpis[j], name) == 0;
             if (!found) {
-                const char *s = cfg_suggest(name, kpis, nk);
+                /* once errors are only counted, skip the did-you-mean search */
+                const char *s = b->errs->n >= CFG_MAX_STORED_ERRORS
+                                    ? NULL
+                                    : cfg_suggest(name, kpis, nk);
                 char list[700];
                 list_names(kpis, nk, list, sizeof list);
                 if (s)
@@ -1104,8 +1128,74 @@ static void set_format(void *f, int v)
 static const char *const format_names[] = {"csv", "csv.gz", NULL};
 static const int format_values[] = {VD_FMT_CSV, VD_FMT_CSV_GZ};
 
+/* simulation.signals: "all", "default", or a list of signal names (each
+ * once; "timer" is always the first column and added when missing). */
+static void bind_signals(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                         const char *path)
+{
+    (void)k;
+    vd_sim_params *sp = base;
+    int ns = vd_signal_count();
+    const char *names[VD_MAX_SIGNALS];
+    for (int i = 0; i < ns && i < VD_MAX_SIGNALS; i++)
+        names[i] = vd_signal_get(i)->name;
+    if (n->kind == CFG_SCALAR && !cfg_scalar_is_null(n)) {
+        if (n->len == 3 && memcmp(n->text, "all", 3) == 0) {
+            sp->n_signals = ns;
+            for (int i = 0; i < ns; i++)
+                sp->signals[i] = i;
+            return;
+        }
+        if (n->len == 7 && memcmp(n->text, "default", 7) == 0) {
+            sp->n_signals = 0;
+            return;
+        }
+        cfg_bind_error(b, n, "%s: expected \"all\", \"default\" or a list of signal names "
+                       "(see vdtest signals)", path);
+        return;
+    }
+    if (expect_seq(b, n, path, "of signal names (see vdtest signals)") != 0)
+        return;
+    int cnt = 0, seen[VD_MAX_SIGNALS] = {0};
+    sp->signals[cnt++] = 0; /* timer */
+    seen[0] = 1;
+    for (int i = 0; i < n->n; i++) {
+        cfg_node *e = n->e[i].val;
+        e->bound = 1;
+        if (e->kind != CFG_SCALAR || cfg_scalar_is_null(e) || memchr(e->text, '\0', e->len)) {
+            cfg_bind_error(b, e, "%s[%d]: expected a signal name", path, i);
+            continue;
+        }
+        int found = -1;
+        for (int j = 0; j < ns; j++)
+            if (strlen(names[j]) == e->len && memcmp(names[j], e->text, e->len) == 0)
+                found = j;
+        if (found < 0) {
+            char word[128];
+            snprintf(word, sizeof word, "%.*s", (int)(e->len < 100 ? e->len : 100), e->text);
+            const char *sug = cfg_suggest(word, names, ns);
+            if (sug)
+                cfg_bind_error(b, e, "%s: unknown signal '%s' (did you mean '%s'?)", path, word,
+                               sug);
+            else
+                cfg_bind_error(b, e, "%s: unknown signal '%s' (vdtest signals lists them)", path,
+                               word);
+            continue;
+        }
+        if (seen[found]) {
+            if (found != 0)
+                cfg_bind_error(b, e, "%s: signal '%s' listed twice", path, names[found]);
+            continue;
+        }
+        seen[found] = 1;
+        sp->signals[cnt++] = found;
+    }
+    sp->n_signals = cnt;
+}
+
 typedef vd_sim_params SIM;
 static const cfg_key sim_keys[] = {
+    {.name = "signals", .kind = K_CUSTOM, .fn = bind_signals},
     NUM(SIM, dt, VD_DIM_TIME, R_CC(1e-4, 2e-3)),
     NUM(SIM, duration, VD_DIM_TIME, R_OC(0, 1e5)),
     NUM(SIM, output_rate, VD_DIM_FREQ, R_OC(0, 1e4)),

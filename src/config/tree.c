@@ -120,18 +120,6 @@ void cfg_node_describe(const cfg_node *n, char *buf, size_t len)
         snprintf(buf, len, "'%.*s%s'", (int)show, n->text, more);
 }
 
-int cfg_node_has_ov_value(const cfg_node *n)
-{
-    if (!n)
-        return 0;
-    if (n->ov_value)
-        return 1;
-    for (int i = 0; i < n->n; i++)
-        if (cfg_node_has_ov_value(n->e[i].key) || cfg_node_has_ov_value(n->e[i].val))
-            return 1;
-    return 0;
-}
-
 const cfg_node *cfg_tree_lookup(const cfg_node *root, const char *dotted)
 {
     const cfg_node *cur = root, *found = NULL;
@@ -425,6 +413,18 @@ static void offset_pos(const char *data, size_t len, size_t off, int *line, int 
     *col = c;
 }
 
+/* 1-based position of a mark. At the end of the text libyaml adds a line
+ * break of its own; report the real end instead. */
+static void mark_pos(const builder *b, yaml_mark_t m, int *line, int *col)
+{
+    if (m.index >= b->len && b->len > 0) {
+        offset_pos(b->data, b->len, b->len, line, col);
+        return;
+    }
+    *line = (int)m.line + 1;
+    *col = (int)m.column + 1;
+}
+
 static void parser_error(builder *b, const yaml_parser_t *p)
 {
     b->failed = 1;
@@ -453,10 +453,12 @@ static void parser_error(builder *b, const yaml_parser_t *p)
         break;
     }
     const char *problem = p->problem ? p->problem : "invalid YAML";
-    int line = (int)p->problem_mark.line + 1, col = (int)p->problem_mark.column + 1;
+    int line, col, cline, ccol;
+    mark_pos(b, p->problem_mark, &line, &col);
+    mark_pos(b, p->context_mark, &cline, &ccol);
     if (p->context)
-        cfg_errs_add(b->errs, b->fi, line, col, "%s at %d:%d: %s", p->context,
-                     (int)p->context_mark.line + 1, (int)p->context_mark.column + 1, problem);
+        cfg_errs_add(b->errs, b->fi, line, col, "%s at %d:%d: %s", p->context, cline, ccol,
+                     problem);
     else
         cfg_errs_add(b->errs, b->fi, line, col, "while parsing YAML: %s", problem);
 }

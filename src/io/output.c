@@ -144,12 +144,26 @@ vd_status vd_mkdir_p(const char *dir, vd_error *err)
 
 /* ---- trace --------------------------------------------------------------------- */
 
-/* Rows are formatted into buf and handed to write(2) / gzwrite() in chunks of
- * about TRACE_CHUNK bytes: gzip level 1 on large chunks keeps compression a
- * small share of a run (see the io_trace_cost test for the figures). */
-#define TRACE_CHUNK (256 * 1024)
-#ifndef TRACE_GZ_MODE /* overridable for measurements only */
-#define TRACE_GZ_MODE "wb1"
+/* Rows are formatted into buf and handed to write(2) / gzwrite() in chunks
+ * of about TRACE_CHUNK bytes. Seven-digit numbers are nearly random text:
+ * string matching finds little and the entropy coding does most of the
+ * work, so gzip level 1 with the Huffman-only strategy ("wb1h") is the
+ * cheapest gzip that still halves the file. Measured with `vdtest bench`
+ * (step-steer-80, 601 rows of 58 columns, ~575 bytes per row as CSV), extra
+ * CPU per run for the trace including open, fsync and rename:
+ *   gzip level 1, Huffman only, 32 KiB chunks   ~3.9 ms   ~275 bytes/row
+ *   gzip level 1, Huffman only, 256 KiB chunks  ~4.9 ms
+ *   gzip level 1 (default strategy)             ~5.6 ms   ~225 bytes/row
+ *   gzip level 2                                ~6.3 ms   ~220 bytes/row
+ * (level 6: ~5x level 1; raw deflate() with our own buffers instead of
+ * gzwrite: no faster; a 512-byte window: much slower.) Small chunks keep the
+ * buffers in the heap that is reused from run to run instead of fresh
+ * mmap'ed pages. */
+#ifndef TRACE_CHUNK /* overridable for measurements only */
+#define TRACE_CHUNK (32 * 1024)
+#endif
+#ifndef TRACE_GZ_MODE
+#define TRACE_GZ_MODE "wb1h"
 #endif
 
 struct vd_trace {
@@ -264,7 +278,7 @@ vd_status vd_trace_open(vd_trace **out, const char *path, vd_format fmt, int nco
     if (fmt == VD_FMT_CSV_GZ) {
         int fd2 = dup(t->fd);
         if (fd2 < 0 || !(t->gz = gzdopen(fd2, TRACE_GZ_MODE)) ||
-            gzbuffer(t->gz, TRACE_CHUNK) != 0) {
+            gzbuffer(t->gz, TRACE_CHUNK / 2) != 0) {
             int e = errno;
             if (fd2 >= 0 && !t->gz)
                 close(fd2);

@@ -14,43 +14,44 @@
 /* The trace columns. Names follow the Chalmers thesis's logged-data table
  * where it has one (timer, s, r, yaw, vx, vy, ax, ay, yaw_vel, stw_angle,
  * throttle, eng_torq, engine_rps, gear, X, Y). */
-#define W4(n, u, d) {n "_FL", u, d " (front left)"}, {n "_FR", u, d " (front right)"}, \
-                    {n "_RL", u, d " (rear left)"}, {n "_RR", u, d " (rear right)"}
+#define W4(n, u, d, def)                                                                 \
+    {n "_FL", u, d " (front left)", def}, {n "_FR", u, d " (front right)", def},         \
+        {n "_RL", u, d " (rear left)", def}, {n "_RR", u, d " (rear right)", def}
 static const vd_signal_info signals[] = {
-    {"timer", "s", "simulated time"},
-    {"s", "m", "station of the CG along the road centre line"},
-    {"r", "m", "lateral offset of the CG from the centre line, + left"},
-    {"X", "m", "CG position, inertial X"},
-    {"Y", "m", "CG position, inertial Y"},
-    {"Z", "m", "CG height"},
-    {"yaw", "rad", "yaw angle, + counter-clockwise"},
-    {"roll", "rad", "roll angle, + right side down (ISO 8855)"},
-    {"pitch", "rad", "pitch angle, + nose down"},
-    {"vx", "m/s", "longitudinal velocity, body axes"},
-    {"vy", "m/s", "lateral velocity, body axes"},
-    {"speed", "m/s", "horizontal speed"},
-    {"ax", "m/s^2", "longitudinal acceleration of the CG, body axes"},
-    {"ay", "m/s^2", "lateral acceleration of the CG, body axes"},
-    {"yaw_vel", "rad/s", "yaw rate"},
-    {"roll_vel", "rad/s", "roll rate"},
-    {"sideslip", "rad", "body sideslip angle atan(vy/vx)"},
-    {"stw_angle", "rad", "steering-wheel angle, + left"},
-    {"stw_torq", "N*m", "steering-wheel torque held by the driver"},
-    {"steer_FL", "rad", "road-wheel angle, front left"},
-    {"steer_FR", "rad", "road-wheel angle, front right"},
-    {"throttle", "1", "accelerator pedal [0, 1]"},
-    {"brake_pedal", "1", "brake pedal [0, 1]"},
-    {"eng_torq", "N*m", "engine torque"},
-    {"engine_rps", "rad/s", "engine speed"},
-    {"gear", "1", "gear engaged"},
-    W4("Fx", "N", "tire longitudinal force"),
-    W4("Fy", "N", "tire lateral force"),
-    W4("Fz", "N", "tire vertical load"),
-    W4("slip", "1", "longitudinal slip (+ drive, - brake)"),
-    W4("alpha", "rad", "slip angle"),
-    W4("omega", "rad/s", "wheel spin"),
-    W4("p_brake", "Pa", "wheel brake pressure"),
-    W4("zeta", "m", "suspension travel, + bump"),
+    {"timer", "s", "simulated time", 1},
+    {"s", "m", "station of the CG along the road centre line", 1},
+    {"r", "m", "lateral offset of the CG from the centre line, + left", 1},
+    {"X", "m", "CG position, inertial X", 1},
+    {"Y", "m", "CG position, inertial Y", 1},
+    {"Z", "m", "CG height", 0},
+    {"yaw", "rad", "yaw angle, + counter-clockwise", 1},
+    {"roll", "rad", "roll angle, + right side down (ISO 8855)", 1},
+    {"pitch", "rad", "pitch angle, + nose down", 1},
+    {"vx", "m/s", "longitudinal velocity, body axes", 1},
+    {"vy", "m/s", "lateral velocity, body axes", 1},
+    {"speed", "m/s", "horizontal speed", 0},
+    {"ax", "m/s^2", "longitudinal acceleration of the CG, body axes", 1},
+    {"ay", "m/s^2", "lateral acceleration of the CG, body axes", 1},
+    {"yaw_vel", "rad/s", "yaw rate", 1},
+    {"roll_vel", "rad/s", "roll rate", 0},
+    {"sideslip", "rad", "body sideslip angle atan(vy/vx)", 1},
+    {"stw_angle", "rad", "steering-wheel angle, + left", 1},
+    {"stw_torq", "N*m", "steering-wheel torque held by the driver", 0},
+    {"steer_FL", "rad", "road-wheel angle, front left", 0},
+    {"steer_FR", "rad", "road-wheel angle, front right", 0},
+    {"throttle", "1", "accelerator pedal [0, 1]", 1},
+    {"brake_pedal", "1", "brake pedal [0, 1]", 1},
+    {"eng_torq", "N*m", "engine torque", 1},
+    {"engine_rps", "rad/s", "engine speed", 1},
+    {"gear", "1", "gear engaged", 1},
+    W4("Fx", "N", "tire longitudinal force", 1),
+    W4("Fy", "N", "tire lateral force", 1),
+    W4("Fz", "N", "tire vertical load", 1),
+    W4("slip", "1", "longitudinal slip (+ drive, - brake)", 1),
+    W4("alpha", "rad", "slip angle", 0),
+    W4("omega", "rad/s", "wheel spin", 1),
+    W4("p_brake", "Pa", "wheel brake pressure", 0),
+    W4("zeta", "m", "suspension travel, + bump", 0),
 };
 #define NSIG ((int)(sizeof signals / sizeof signals[0]))
 
@@ -149,22 +150,34 @@ vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_r
     if (st != VD_OK)
         goto cleanup;
     vd_man_init(sc, m, ms);
+    /* the trace's columns: the scenario's list, else the default set */
+    int cols[NSIG], ncol = 0;
+    if (sc->simulation.n_signals > 0) {
+        for (int i = 0; i < sc->simulation.n_signals && ncol < NSIG; i++)
+            cols[ncol++] = sc->simulation.signals[i];
+    } else {
+        for (int i = 0; i < NSIG; i++)
+            if (signals[i].in_default)
+                cols[ncol++] = i;
+    }
     if (opt && opt->trace_path) {
         const char *names[NSIG], *units[NSIG];
-        for (int i = 0; i < NSIG; i++) {
-            names[i] = signals[i].name;
-            units[i] = signals[i].unit;
+        for (int i = 0; i < ncol; i++) {
+            names[i] = signals[cols[i]].name;
+            units[i] = signals[cols[i]].unit;
         }
-        st = vd_trace_open(&tr, opt->trace_path, fmt, NSIG, names, units, err);
+        st = vd_trace_open(&tr, opt->trace_path, fmt, ncol, names, units, err);
         if (st != VD_OK)
             goto cleanup;
     }
-    double row[NSIG];
+    double all[NSIG], row[NSIG];
     vd_vehicle_inputs in;
     double c0 = cpu_now();
     vd_man_inputs(sc, m, ms, 0.0, dt, &in);
     if (tr) {
-        fill_row(m, &in, row);
+        fill_row(m, &in, all);
+        for (int i = 0; i < ncol; i++)
+            row[i] = all[cols[i]];
         if ((st = vd_trace_row(tr, row, err)) != VD_OK)
             goto cleanup;
     }
@@ -183,7 +196,9 @@ vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_r
         }
         int done = vd_man_observe(sc, m, ms, &in, dt);
         if (tr && (k % decim == 0 || done)) {
-            fill_row(m, &in, row);
+            fill_row(m, &in, all);
+            for (int i = 0; i < ncol; i++)
+                row[i] = all[cols[i]];
             if ((st = vd_trace_row(tr, row, err)) != VD_OK)
                 goto cleanup;
         }

@@ -4,7 +4,11 @@
  * Kp 10, Ki 2), off below a speed threshold. The PI output is the fraction
  * of the driver's pressure the modulator takes away. Rear wheels are
  * controlled select-low (both get the lower of the two commands), as
- * production ABS does to keep the rear axle's side force on split mu. */
+ * production ABS does to keep the rear axle's side force on split mu; the
+ * front wheels individually, with a yaw-moment build-up delay: the pressure
+ * difference between them grows at most at abs.yaw_moment_rate, so on
+ * split mu the yaw moment rises slowly enough for the car (or a driver) to
+ * answer it. */
 #include <math.h>
 
 #include "internal.h"
@@ -39,11 +43,22 @@ void vd_brakes_step(const vd_vehicle_params *p, vd_vehicle_state *s, double peda
         frac[i] = 1.0 - u;
         w->abs_active = u > 0.0;
     }
+    s->brake_time = pedal > 0.0 ? s->brake_time + h : 0.0;
+    double cmd[VD_NWHEEL];
+    for (int i = 0; i < VD_NWHEEL; i++)
+        cmd[i] = frac[i] * p_driver;
     if (active) {
-        double lo = frac[VD_RL] < frac[VD_RR] ? frac[VD_RL] : frac[VD_RR];
-        frac[VD_RL] = frac[VD_RR] = lo;
+        double lo = cmd[VD_RL] < cmd[VD_RR] ? cmd[VD_RL] : cmd[VD_RR];
+        cmd[VD_RL] = cmd[VD_RR] = lo;
+        if (ab->yaw_moment_rate > 0.0) {
+            double flo = cmd[VD_FL] < cmd[VD_FR] ? cmd[VD_FL] : cmd[VD_FR];
+            double cap = flo + ab->yaw_moment_rate * s->brake_time;
+            for (int i = VD_FL; i <= VD_FR; i++)
+                if (cmd[i] > cap)
+                    cmd[i] = cap;
+        }
     }
     double a = h / (p->brakes.time_constant + h);
     for (int i = 0; i < VD_NWHEEL; i++)
-        s->w[i].p_brake += a * (frac[i] * p_driver - s->w[i].p_brake);
+        s->w[i].p_brake += a * (cmd[i] - s->w[i].p_brake);
 }

@@ -14,9 +14,14 @@ typedef struct vd_tire_force {
     double mz;         /* aligning torque for this Fy [N m] */
 } vd_tire_force;
 
+void vd_tire_prepare(const vd_tire_params *p, vd_tire_coef *c);
+
 /* sx = -(vx - rD Omega)/v*, sy = -vy/v*; fz >= 0; mu the road's friction. */
 void vd_tire_steady(const vd_tire_params *p, double fz, double mu, double sx, double sy,
                     vd_tire_force *out);
+/* The same with prepared coefficients (the step loop's form). */
+void vd_tire_steady_c(const vd_tire_coef *c, double fz, double mu, double sx, double sy,
+                      vd_tire_force *out);
 
 /* Pure-slip cornering stiffness dFy/dsy at sy = 0 for load fz [N/rad]. */
 double vd_tire_cornering_stiffness(const vd_tire_params *p, double fz);

@@ -62,9 +62,19 @@ static void rotation_trig(const double ang[3], double R[3][3], double trig[4])
     R[2][2] = ct * cf;
 }
 
-static void rotation(const double ang[3], double R[3][3])
+/* The rotation of the current attitude, computed once per attitude. */
+static void rotation_of(const vd_model *mc, double R[3][3], double trig[4])
 {
-    rotation_trig(ang, R, NULL);
+    vd_model *m = (vd_model *)mc; /* cache only; the state is not touched */
+    const double *a = m->s.ang;
+    if (!m->rot_valid || a[0] != m->rot_ang[0] || a[1] != m->rot_ang[1] || a[2] != m->rot_ang[2]) {
+        rotation_trig(a, m->rot, m->rot_trig);
+        memcpy(m->rot_ang, a, sizeof m->rot_ang);
+        m->rot_valid = 1;
+    }
+    memcpy(R, m->rot, sizeof m->rot);
+    if (trig)
+        memcpy(trig, m->rot_trig, sizeof m->rot_trig);
 }
 
 static inline void mulv(double R[3][3], const double v[3], double o[3])
@@ -227,6 +237,11 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
         double share = axle_of(i) ? (1.0 - p->brakes.front_share) : p->brakes.front_share;
         g->brake_gain[i] = 0.5 * share * p->brakes.max_torque / p->brakes.max_pressure;
     }
+    for (int a = 0; a < 2; a++)
+        vd_tire_prepare(&p->tire[a], &g->tc[a]);
+    g->cg_offset[0] = -xs;
+    g->cg_offset[1] = 0.0;
+    g->cg_offset[2] = p->cg_height - g->hs;
     double fs = 0.0;
     switch (p->powertrain.layout) {
     case VD_FWD: fs = 1.0; break;
@@ -266,16 +281,16 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
 
 void vd_model_cg(const vd_model *m, double out[3])
 {
-    double R[3][3], r[3] = {0, 0, 0};
-    rotation(m->s.ang, R);
-    double mt = m->g.ms;
-    for (int i = 0; i < VD_NWHEEL; i++) {
-        for (int k = 0; k < 3; k++)
-            r[k] += m->g.mu_[i] * (m->g.r_wheel[i][k] + m->s.w[i].zeta * m->g.e_dir[i][k]);
-        mt += m->g.mu_[i];
-    }
+    /* total CG = sprung CG + the rest offset + the carriers' travel share */
+    double R[3][3], r[3];
+    rotation_of(m, R, NULL);
     for (int k = 0; k < 3; k++)
-        r[k] /= mt;
+        r[k] = m->g.cg_offset[k];
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        double f = m->g.mu_[i] * m->s.w[i].zeta / m->p->mass;
+        for (int k = 0; k < 3; k++)
+            r[k] += f * m->g.e_dir[i][k];
+    }
     double o[3];
     mulv(R, r, o);
     for (int k = 0; k < 3; k++)
@@ -320,7 +335,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
 
     /* ---- kinematics -------------------------------------------------------- */
     double R[3][3], trig[4];
-    rotation_trig(s->ang, R, trig);
+    rotation_of(m, R, trig);
     const double *V = s->vel, *W = s->rate;
     double rho[VD_NWHEEL][3], rhoc[VD_NWHEEL][3];
     double fz[VD_NWHEEL], mu[VD_NWHEEL], vxc[VD_NWHEEL], vyc[VD_NWHEEL], rd[VD_NWHEEL],
@@ -343,7 +358,13 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
             vb[k] = V[k] + wr[k] + w->zeta_dot * g->e_dir[i][k];
         double hgt;
         vd_road_query(m->road, pw[0], pw[1], &hgt, nw, &mu[i]);
-        mulvt(R, nw, n); /* road normal, body axes */
+        if (nw[0] == 0.0 && nw[1] == 0.0) {
+            n[0] = R[2][0]; /* level road: the normal in body axes is R^T e_z */
+            n[1] = R[2][1];
+            n[2] = R[2][2];
+        } else {
+            mulvt(R, nw, n); /* road normal, body axes */
+        }
         double dist = (pw[2] - hgt) * nw[2];
         double defl = t->radius - dist;
         double ddot = -dot(vb, n);
@@ -437,7 +458,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         double sx = -(vxc[i] - rd[i] * w->omega) / vstar;
         double sy = -vyc[i] / vstar;
         vd_tire_force tf;
-        vd_tire_steady(t, fz[i], mu[i], sx, sy, &tf);
+        vd_tire_steady_c(&g->tc[axle_of(i)], fz[i], mu[i], sx, sy, &tf);
         /* longitudinal deflection + spin: 2x2 implicit system */
         double Dx = vstar * tf.shx * t->dx + tf.f;
         double A = -vstar * tf.shx * t->cx / Dx, B = -tf.f / Dx;
@@ -526,40 +547,34 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         Qz[l] -= f;
         Qz[r] += f;
     }
-    /* carriers: gravity, tire forces at the contact points, velocity terms */
-    double ci[VD_NWHEEL][3], wv[3];
+    /* carriers: tire forces at the contact points, gravity and the
+     * velocity-product (Coriolis/centripetal) accelerations
+     *   c_i = W x V + W x (W x rho_i) + 2 W x (zeta_dot_i e_i),
+     * lumped per carrier as G_i = m_i (g - c_i) acting at rho_i. */
+    double wv[3], w2 = dot(W, W);
     cross(W, V, wv);
     for (int i = 0; i < VD_NWHEEL; i++) {
-        double Fb[3], M[3];
-        for (int k = 0; k < 3; k++)
-            Fb[k] = fxd[i] * ex[i][k] + fyd[i] * ey[i][k] + fz[i] * nr[i][k];
-        cross(rhoc[i], Fb, M);
-        const double *e = g->e_dir[i];
-        double mi = g->mu_[i];
-        double Fg[3] = {mi * gb[0], mi * gb[1], mi * gb[2]}, Mg[3];
-        cross(rho[i], Fg, Mg);
+        const double *e = g->e_dir[i], *r = rho[i];
+        double mi = g->mu_[i], zd2 = 2.0 * s->w[i].zeta_dot;
+        double Fb[3], T[3], M[3], dc[3], wr = dot(W, r);
+        /* W x (W x r) = W (W.r) - r |W|^2; W x e */
+        double we[3];
+        cross(W, e, we);
         for (int k = 0; k < 3; k++) {
-            Q[k] += Fb[k] + Fg[k];
-            Q[3 + k] += M[k] + Mg[k];
+            Fb[k] = fxd[i] * ex[i][k] + fyd[i] * ey[i][k] + fz[i] * nr[i][k];
+            double c = wv[k] + W[k] * wr - r[k] * w2 + zd2 * we[k];
+            T[k] = Fb[k] + mi * (gb[k] - c);
+            dc[k] = rhoc[i][k] - r[k];
+            Q[k] += T[k];
             ftot[k] += Fb[k];
         }
-        Qz[i] += dot(e, Fb) + dot(e, Fg);
-        /* velocity-product acceleration c = W x V + W x (W x rho) + 2 W x (zd e) */
-        double wr[3], wwr[3], we[3], ed[3];
-        cross(W, rho[i], wr);
-        cross(W, wr, wwr);
+        /* moment: rho x (F + G) + (contact - rho) x F */
+        double M2[3];
+        cross(r, T, M);
+        cross(dc, Fb, M2);
         for (int k = 0; k < 3; k++)
-            ed[k] = 2.0 * s->w[i].zeta_dot * e[k];
-        cross(W, ed, we);
-        for (int k = 0; k < 3; k++)
-            ci[i][k] = wv[k] + wwr[k] + we[k];
-        double mc[3] = {mi * ci[i][0], mi * ci[i][1], mi * ci[i][2]}, rmc[3];
-        cross(rho[i], mc, rmc);
-        for (int k = 0; k < 3; k++) {
-            Q[k] -= mc[k];
-            Q[3 + k] -= rmc[k];
-        }
-        Qz[i] -= dot(e, mc);
+            Q[3 + k] += M[k] + M2[k];
+        Qz[i] += dot(e, T);
     }
     /* chassis velocity terms */
     {
@@ -640,21 +655,39 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
     out->sideslip = out->speed > 0.5 ? atan2(s->vel[1], s->vel[0]) : 0.0;
     out->total_fz = fz[0] + fz[1] + fz[2] + fz[3];
 
-    for (int k = 0; k < 3; k++) {
-        if (!isfinite(s->pos[k]) || !isfinite(s->vel[k]))
-            return diverged(err, s->t, "bodies", "chassis position/velocity not finite");
-        if (!isfinite(s->ang[k]) || !isfinite(s->rate[k]))
-            return diverged(err, s->t, "bodies", "chassis attitude/rate not finite");
-    }
+    /* One sum catches any NaN/Inf (they propagate); only then look for
+     * which state it was. */
+    double sum = 0.0, big = 0.0;
+    for (int k = 0; k < 3; k++)
+        sum += s->pos[k] + s->vel[k] + s->ang[k] + s->rate[k];
     for (int i = 0; i < VD_NWHEEL; i++) {
         const vd_wheel_state *w = &s->w[i];
-        if (!isfinite(w->zeta) || !isfinite(w->zeta_dot) || fabs(w->zeta) > 1.0)
-            return diverged(err, s->t, "suspension", "wheel carrier travel not finite or > 1 m");
-        if (!isfinite(w->omega) || fabs(w->omega) > 2000.0)
-            return diverged(err, s->t, "tires", "wheel spin not finite or > 2000 rad/s");
-        if (!isfinite(w->xe) || !isfinite(w->ye) || fabs(w->xe) > 1.0 || fabs(w->ye) > 1.0)
-            return diverged(err, s->t, "tires", "tire deflection not finite or > 1 m");
+        sum += w->zeta + w->zeta_dot + w->omega + w->xe + w->ye;
+        double a = fabs(w->zeta) + fabs(w->xe) + fabs(w->ye);
+        if (a > big)
+            big = a;
+        if (fabs(w->omega) > 2000.0)
+            return diverged(err, s->t, "tires", "wheel spin above 2000 rad/s");
     }
+    if (!isfinite(sum)) {
+        for (int k = 0; k < 3; k++) {
+            if (!isfinite(s->pos[k]) || !isfinite(s->vel[k]))
+                return diverged(err, s->t, "bodies", "chassis position/velocity not finite");
+            if (!isfinite(s->ang[k]) || !isfinite(s->rate[k]))
+                return diverged(err, s->t, "bodies", "chassis attitude/rate not finite");
+        }
+        for (int i = 0; i < VD_NWHEEL; i++) {
+            const vd_wheel_state *w = &s->w[i];
+            if (!isfinite(w->zeta) || !isfinite(w->zeta_dot))
+                return diverged(err, s->t, "suspension", "wheel carrier travel not finite");
+            if (!isfinite(w->omega))
+                return diverged(err, s->t, "tires", "wheel spin not finite");
+        }
+        return diverged(err, s->t, "tires", "tire deflection not finite");
+    }
+    if (big > 1.0)
+        return diverged(err, s->t, "suspension",
+                        "carrier travel or tire deflection beyond 1 m");
     if (out->speed > 200.0)
         return diverged(err, s->t, "bodies", "speed above 200 m/s");
     if (!isfinite(s->engine_speed) || s->engine_speed > 2000.0)
@@ -673,7 +706,7 @@ double vd_model_energy(const vd_model *m)
     e += 0.5 * (I->roll * W[0] * W[0] + I->pitch * W[1] * W[1] + I->yaw * W[2] * W[2] -
                 2.0 * I->xz * W[0] * W[2]);
     double R[3][3];
-    rotation(s->ang, R);
+    rotation_of(m, R, NULL);
     e += g->ms * G_ACC * s->pos[2];
     for (int i = 0; i < VD_NWHEEL; i++) {
         const vd_wheel_state *w = &s->w[i];

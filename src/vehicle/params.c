@@ -188,6 +188,7 @@ void vd_vehicle_defaults(vd_vehicle_params *p)
     p->abs.kp = 10.0;
     p->abs.ki = 2.0;
     p->abs.min_speed = 2.0;
+    p->abs.yaw_moment_rate = 0.0;
 
     p->aero.drag_coefficient = 0.30;
     p->aero.frontal_area = 2.2;

@@ -20,6 +20,10 @@ double vd_steering_step(const vd_vehicle_params *p, vd_vehicle_state *s, double 
     double a = h / (st->time_constant + h);
     s->rack_angle += a * (target - s->rack_angle);
     double d = s->rack_angle;
+    if (d == 0.0) {
+        *delta_left = *delta_right = 0.0;
+        return 0.0;
+    }
     /* Ackermann: k = ackermann * track / (2 wheelbase) */
     double T = tan(d), k = st->ackermann * p->track_front / (2.0 * p->wheelbase);
     *delta_left = atan(T / (1.0 - k * T));

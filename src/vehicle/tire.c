@@ -16,20 +16,26 @@ static double linear(double y1, double y2, double r)
     return y1 + (y2 - y1) * (r - 1.0);
 }
 
-/* out: {dF0, sM, FM, sS, FS} with forces in N. */
+/* out: {dF0, sM, FM, sS, FS} with forces in N. Road friction scales the
+ * peak and sliding forces (mu / mu_nom) but not the initial slope and not
+ * the slips: on a slippery road the tire saturates at a lower force with
+ * the same stiffness (a flat-topped curve), as measured ice/snow
+ * characteristics show; the peak then stays where an ABS slip target of
+ * ~0.15 is on its stable side. Where mu > mu_nom the peak force rises and
+ * dF0 >= 2 FM/sM may fail: the curve then peaks before sM (still smooth). */
 void vd_tire_char(const vd_tire_params *p, double fz, double mu, double ox[5], double oy[5])
 {
     double fn = p->fz_nom, r = fz / fn;
     double ms = mu / p->mu_nom;
     ox[0] = degressive(p->dfx0_1 * fn, p->dfx0_2 * 2.0 * fn, r);
-    ox[1] = linear(p->sxm_1, p->sxm_2, r) * ms;
+    ox[1] = linear(p->sxm_1, p->sxm_2, r);
     ox[2] = degressive(p->fxm_1 * fn, p->fxm_2 * 2.0 * fn, r) * ms;
-    ox[3] = linear(p->sxs_1, p->sxs_2, r) * ms;
+    ox[3] = linear(p->sxs_1, p->sxs_2, r);
     ox[4] = degressive(p->fxs_1 * fn, p->fxs_2 * 2.0 * fn, r) * ms;
     oy[0] = degressive(p->dfy0_1 * fn, p->dfy0_2 * 2.0 * fn, r);
-    oy[1] = linear(p->sym_1, p->sym_2, r) * ms;
+    oy[1] = linear(p->sym_1, p->sym_2, r);
     oy[2] = degressive(p->fym_1 * fn, p->fym_2 * 2.0 * fn, r) * ms;
-    oy[3] = linear(p->sys_1, p->sys_2, r) * ms;
+    oy[3] = linear(p->sys_1, p->sys_2, r);
     oy[4] = degressive(p->fys_1 * fn, p->fys_2 * 2.0 * fn, r) * ms;
 }
 
@@ -60,17 +66,11 @@ static double tmeasy_curve(double s, double df0, double sm, double fm, double ss
     return F;
 }
 
-void vd_tire_steady(const vd_tire_params *p, double fz, double mu, double sx, double sy,
-                    vd_tire_force *out)
+/* Combined slip (Rill): normalised slips, the combined characteristic's
+ * parameters, the force, its global slope, and the aligning torque. */
+static void combined(const double cx[5], const double cy[5], double nl0, double sy0, double sye,
+                     double len, double sx, double sy, vd_tire_force *out)
 {
-    if (fz <= 0.0) {
-        out->fx = out->fy = out->mz = 0.0;
-        out->f = 0.0;
-        out->shx = out->shy = 1.0;
-        return;
-    }
-    double cx[5], cy[5];
-    vd_tire_char(p, fz, mu, cx, cy);
     /* normalising factors (Rill eq. for combined slip) */
     double ax = cx[2] / cx[0], ay = cy[2] / cy[0];
     double shx = cx[1] / (cx[1] + cy[1]) + ax / (ax + ay);
@@ -111,10 +111,6 @@ void vd_tire_steady(const vd_tire_params *p, double fz, double mu, double sx, do
         out->fx = out->fy = 0.0;
     }
     /* aligning torque: pneumatic trail n/L as a function of |sy| */
-    double r = fz / p->fz_nom;
-    double nl0 = linear(p->ntrail0_1, p->ntrail0_2, r);
-    double sy0 = linear(p->sy0_1, p->sy0_2, r);
-    double sye = linear(p->sye_1, p->sye_2, r);
     double asy = fabs(sy), nl;
     if (asy <= sy0) {
         double w = sy0 / sye, sg = asy / sy0;
@@ -125,6 +121,61 @@ void vd_tire_steady(const vd_tire_params *p, double fz, double mu, double sx, do
     } else {
         nl = 0.0;
     }
-    double len = p->contact_length * sqrt(r);
     out->mz = -len * nl * out->fy;
+}
+
+void vd_tire_prepare(const vd_tire_params *p, vd_tire_coef *c)
+{
+    double fn = p->fz_nom;
+    const double deg1[6] = {p->dfx0_1, p->fxm_1, p->fxs_1, p->dfy0_1, p->fym_1, p->fys_1};
+    const double deg2[6] = {p->dfx0_2, p->fxm_2, p->fxs_2, p->dfy0_2, p->fym_2, p->fys_2};
+    const double lin1[7] = {p->sxm_1, p->sxs_1, p->sym_1, p->sys_1, p->ntrail0_1, p->sy0_1, p->sye_1};
+    const double lin2[7] = {p->sxm_2, p->sxs_2, p->sym_2, p->sys_2, p->ntrail0_2, p->sy0_2, p->sye_2};
+    for (int k = 0; k < 6; k++) {
+        /* Y = r (2 Y1 - Y2/2 - (Y1 - Y2/2) r), Y1 = y1 Fn, Y2 = 2 y2 Fn, r = Fz/Fn */
+        double y1 = deg1[k] * fn, y2 = 2.0 * deg2[k] * fn;
+        c->da[k] = (2.0 * y1 - 0.5 * y2) / fn;
+        c->db[k] = -(y1 - 0.5 * y2) / (fn * fn);
+    }
+    for (int k = 0; k < 7; k++) {
+        c->ld[k] = (lin2[k] - lin1[k]) / fn;
+        c->lc[k] = lin1[k] - (lin2[k] - lin1[k]);
+    }
+    c->mu_nom = p->mu_nom;
+    c->len_per_sqrt_fz = p->contact_length / sqrt(fn);
+}
+
+void vd_tire_steady_c(const vd_tire_coef *c, double fz, double mu, double sx, double sy,
+                      vd_tire_force *out)
+{
+    if (fz <= 0.0) {
+        out->fx = out->fy = out->mz = 0.0;
+        out->f = 0.0;
+        out->shx = out->shy = 1.0;
+        return;
+    }
+    double ms = mu / c->mu_nom;
+    double cx[5], cy[5];
+    cx[0] = fz * (c->da[0] + c->db[0] * fz);
+    cx[1] = c->lc[0] + c->ld[0] * fz;
+    cx[2] = fz * (c->da[1] + c->db[1] * fz) * ms;
+    cx[3] = c->lc[1] + c->ld[1] * fz;
+    cx[4] = fz * (c->da[2] + c->db[2] * fz) * ms;
+    cy[0] = fz * (c->da[3] + c->db[3] * fz);
+    cy[1] = c->lc[2] + c->ld[2] * fz;
+    cy[2] = fz * (c->da[4] + c->db[4] * fz) * ms;
+    cy[3] = c->lc[3] + c->ld[3] * fz;
+    cy[4] = fz * (c->da[5] + c->db[5] * fz) * ms;
+    double nl0 = c->lc[4] + c->ld[4] * fz;
+    double sy0 = c->lc[5] + c->ld[5] * fz;
+    double sye = c->lc[6] + c->ld[6] * fz;
+    combined(cx, cy, nl0, sy0, sye, c->len_per_sqrt_fz * sqrt(fz), sx, sy, out);
+}
+
+void vd_tire_steady(const vd_tire_params *p, double fz, double mu, double sx, double sy,
+                    vd_tire_force *out)
+{
+    vd_tire_coef c;
+    vd_tire_prepare(p, &c);
+    vd_tire_steady_c(&c, fz, mu, sx, sy, out);
 }

@@ -51,7 +51,7 @@ setup() {
 @test "--version: vdtest 0.1.0 (git HASH, COMPILER)" {
     run --separate-stderr "$VDTEST" --version
     [ "$status" -eq 0 ]
-    [[ "$output" =~ ^vdtest\ 0\.1\.0\ \(git\ [0-9a-z]+,\ (gcc|clang)\ [0-9][^\)]*\)$ ]]
+    [[ "$output" =~ ^vdtest\ 0\.1\.0\ \(git\ [0-9a-z-]+,\ (gcc|clang)\ [0-9][^\)]*\)$ ]]
 }
 
 @test "no arguments: usage on stderr, exit 2" {

@@ -227,3 +227,31 @@ for line in sys.stdin:
         python3 -m json.tool "o/$name/summary.json" >/dev/null
     done
 }
+
+@test "divergence: exit 3, the time and state on stderr, no trace, summary verdict error" {
+    # a radial tire stiffness far above any real tire with the largest step
+    # makes the explicit part of the integrator unstable
+    local diverged=""
+    for set in vehicle.tires.front.cz=5e7 vehicle.tires.front.cz=1e8; do
+        run --separate-stderr "$VDTEST" run "$BRAKING" -o d --dt 2ms --set "$set"
+        if [ "$status" -eq 3 ]; then diverged="$set"; break; fi
+        rm -rf d
+    done
+    [ -n "$diverged" ] || skip "no configuration diverged (the model got more robust)"
+    [[ "$stderr" =~ ^braking-100-0-abs:\ simulation\ diverged\ at\ t=[0-9.]+\ s:\ .+\;\ try\ a\ smaller\ --dt$ ]]
+    [ ! -e d/trace.csv.gz ]
+    [ -z "$(find d -name '*.tmp.*')" ]
+    [ "$(json d/summary.json 'j["verdict"]')" = error ]
+    [[ "$(json d/summary.json 'j["reason"]')" == "diverged at t="* ]]
+    [ "$(json d/summary.json 'j["trace"]')" = None ]
+    [ "$(json d/summary.json 'j["overrides"]')" = "['$diverged']" ]
+}
+
+@test "a divergence removes the trace an earlier run left in the same directory" {
+    run "$VDTEST" run "$BRAKING" -o d
+    [ -f d/trace.csv.gz ]
+    run "$VDTEST" run "$BRAKING" -o d --dt 2ms --set vehicle.tires.front.cz=5e7
+    [ "$status" -eq 3 ] || skip "did not diverge"
+    [ ! -e d/trace.csv.gz ]
+    [ "$(json d/summary.json 'j["verdict"]')" = error ]
+}

@@ -1,0 +1,534 @@
+/* vdtest — physics validation: the car at rest, its ride modes, and energy.
+ *
+ *   valid_standstill       loads and no creep at rest
+ *   valid_suspension_modes bounce/pitch frequencies vs a linear 2-DOF model
+ *   valid_energy           energy conservation of a free, undamped bounce
+ *
+ * All run for both shipped vehicles. Expected values come from the YAML
+ * parameters through the formulas written here (valid_util.c), never from
+ * the model's own functions. */
+#include <math.h>
+#include <string.h>
+
+#include "../test.h"
+#include "valid_util.h"
+
+static void cross3(const double a[3], const double b[3], double o[3])
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* Body -> inertial rotation R = Rz(psi) Ry(theta) Rx(phi) (ISO 8855, ZYX). */
+static void rot_zyx(double phi, double theta, double psi, double R[3][3])
+{
+    double sf = sin(phi), cf = cos(phi), st = sin(theta), ct = cos(theta), sp = sin(psi),
+           cp = cos(psi);
+    R[0][0] = cp * ct;
+    R[0][1] = cp * st * sf - sp * cf;
+    R[0][2] = cp * st * cf + sp * sf;
+    R[1][0] = sp * ct;
+    R[1][1] = sp * st * sf + cp * cf;
+    R[1][2] = sp * st * cf - cp * sf;
+    R[2][0] = -st;
+    R[2][1] = ct * sf;
+    R[2][2] = ct * cf;
+}
+
+static double track(const vd_vehicle_params *p, int i)
+{
+    return valid_axle(i) ? p->track_rear : p->track_front;
+}
+
+/* Carrier motion direction e_i = (0, +-2 h_rc / t, 1) (DESIGN: the roll
+ * centre is set by the force application direction). */
+static void carrier_dir(const vd_vehicle_params *p, int i, double e[3])
+{
+    e[0] = 0.0;
+    e[1] = ((i & 1) ? -1.0 : 1.0) * 2.0 * p->suspension[valid_axle(i)].roll_center_height /
+           track(p, i);
+    e[2] = 1.0;
+}
+
+/* Vertical rate acting on the carrier coordinate at standstill: the spring
+ * plus the tire's lateral stiffness resisting the track change e_y * zeta
+ * (with the tire tangential forces on, a standing tire acts as a lateral
+ * spring cy; the chassis cannot move sideways in a symmetric motion). */
+static double carrier_rate(const vd_vehicle_params *p, int i, int tire_forces)
+{
+    int ax = valid_axle(i);
+    double e[3];
+    carrier_dir(p, i, e);
+    return p->suspension[ax].spring_rate + (tire_forces ? p->tire[ax].cy * e[1] * e[1] : 0.0);
+}
+
+/* Move the chassis from its equilibrium by heave dz, pitch dth, roll dph
+ * and set each carrier's travel so that the suspension and the tire share
+ * the corner displacement as two springs in series (quasi-static): the
+ * wheel-hop modes are then hardly excited. */
+static void perturb(vd_model *m, double dz, double dth, double dph, int tire_forces)
+{
+    const vd_vehicle_params *p = m->p;
+    valid_geom g;
+    valid_geom_compute(p, &g);
+    m->s.pos[2] += dz;
+    m->s.ang[1] += dth;
+    m->s.ang[0] += dph;
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        double d = dz - g.x[i] * dth + g.y[i] * dph; /* corner displacement, + up */
+        double kw = carrier_rate(p, i, tire_forces), kt = p->tire[valid_axle(i)].cz;
+        m->s.w[i].zeta = -d * kt / (kw + kt); /* rebound when the body rises */
+    }
+}
+
+/* ======================================================================== */
+/* valid_standstill
+ *
+ * Physics: a car parked on a flat road in neutral with the brakes off is in
+ * static equilibrium: the tires carry the whole weight, sum Fz = m g, and
+ * the lever rule splits it by the CG position: front axle m g b/L, rear
+ * m g a/L (a = CG to front axle, b = L - a). Nothing drives it, so it must
+ * not creep: the tire models must be stable at zero speed (TMeasy with the
+ * regularising speed v_N and first-order deflection dynamics) and rolling
+ * resistance must not push a standing wheel.
+ *
+ * Two starts per vehicle: (a) the equilibrium vd_model_init builds, and
+ * (b) the same car dropped and tilted (chassis 10 mm up, 0.3 deg pitch,
+ * 0.3 deg roll, carriers unchanged), so the tires go through a transient
+ * with fore/aft and sideways contact motion at zero speed — the case where
+ * a badly regularised tire makes a standing car walk. After 10 s (dampers
+ * on) both must sit at the same static loads. Creep is the motion after the
+ * transient: for (b) it is measured from t = 2 s (the body modes have
+ * decayed to < 1 %), because releasing a tilted body moves the CG by
+ * geometry, not by creep: the tires hold the contact points, so the body
+ * levels about its roll centre and the CG ends (h_s - h_rc) * 0.3 deg
+ * ~ 3 mm to the side.
+ *
+ * Tolerances: sum Fz within 0.5 % and the split within 1 % (the issue's
+ * figures); the split is exact for the rigid car (the suspension carries
+ * the sprung mass, the unsprung masses sit on their tires; the lever rule is
+ * unchanged). Creep: horizontal CG displacement < 1 mm, final CG height
+ * within 1 mm of the equilibrium, speed < 1 mm/s after 10 s. A standing car
+ * moves by tire deflection only (micrometres); a residual acceleration of
+ * 1e-4 m/s^2 would already move it 5 mm in 10 s. */
+TEST(valid_standstill)
+{
+    for (int k = 0; k < VALID_NVEH; k++) {
+        static vd_vehicle_params p;
+        if (valid_vehicle(k, &p) != 0)
+            continue;
+        for (int c = 0; c < 2; c++) {
+            vd_road_params rp;
+            vd_road road;
+            valid_flat_road(&rp, &road, 1.0);
+            static vd_model m;
+            vd_error err;
+            CHECK(vd_model_init(&m, &p, &road, 0.0, 0.0, 0.0, 0.0, &err) == VD_OK);
+            double cg0[3], cg[3];
+            vd_model_cg(&m, cg0); /* the equilibrium */
+            if (c == 1) {
+                m.s.pos[2] += 0.010;
+                m.s.ang[1] += 0.3 / VDEG;
+                m.s.ang[0] += 0.3 / VDEG;
+            }
+            vd_vehicle_inputs in;
+            memset(&in, 0, sizeof in);
+            in.neutral = 1;
+            const double dt = 1e-3;
+            double max_h = 0.0, ref[3] = {cg0[0], cg0[1], cg0[2]};
+            int ok = 1;
+            for (int n = 1; n <= 10000; n++) {
+                if (vd_model_step(&m, &in, dt, &err) != VD_OK) {
+                    CHECK_MSG(0, "%s: step failed: %s", valid_vehicle_names[k], err.msg);
+                    ok = 0;
+                    break;
+                }
+                vd_model_cg(&m, cg);
+                if (c == 1 && n < 2000)
+                    continue;
+                if (c == 1 && n == 2000)
+                    memcpy(ref, cg, sizeof ref);
+                double d = hypot(cg[0] - ref[0], cg[1] - ref[1]);
+                if (d > max_h)
+                    max_h = d;
+            }
+            if (!ok)
+                continue;
+            double W = p.mass * VG;
+            double fzf = m.out.w[VD_FL].fz + m.out.w[VD_FR].fz;
+            double fzr = m.out.w[VD_RL].fz + m.out.w[VD_RR].fz;
+            double sum = fzf + fzr;
+            double L = p.wheelbase, a = p.cg_to_front_axle, b = L - a;
+            double speed = sqrt(m.s.vel[0] * m.s.vel[0] + m.s.vel[1] * m.s.vel[1] +
+                                m.s.vel[2] * m.s.vel[2]);
+            vd_model_cg(&m, cg);
+            double hor = hypot(cg[0] - ref[0], cg[1] - ref[1]), ver = cg[2] - cg0[2];
+            const char *what = c ? "dropped+tilted" : "at equilibrium";
+            vd_test_report("%s %s: sum Fz %.2f N vs m g %.2f N (%+.4f %%); front share %.5f vs "
+                           "b/L %.5f (%+.4f %%)",
+                           valid_vehicle_names[k], what, sum, W, 100.0 * (sum - W) / W, fzf / sum,
+                           b / L, 100.0 * (fzf / sum - b / L) / (b / L));
+            vd_test_report("%s %s: CG moved %.3g m horizontally %s (max %.3g m), ends %.3g m "
+                           "from the equilibrium height; speed at 10 s %.3g m/s",
+                           valid_vehicle_names[k], what, hor, c ? "from 2 s to 10 s" : "in 10 s",
+                           max_h, ver, speed);
+            CHECK_REL(sum, W, 0.005);
+            CHECK_REL(fzf / sum, b / L, 0.01);
+            CHECK_REL(fzr / sum, a / L, 0.01);
+            CHECK(max_h < 1e-3);
+            CHECK(fabs(ver) < 1e-3);
+            CHECK(speed < 1e-3);
+        }
+    }
+}
+
+/* ======================================================================== */
+/* Linear estimate of the body bounce and pitch modes.
+ *
+ * Two degrees of freedom, heave Z of the sprung CG (+ up) and pitch theta
+ * (ISO: + nose down); the corner at x (from the sprung CG, + forward) moves
+ * by Z - x theta. Each corner carries its ride rate, the suspension's
+ * carrier rate in series with the tire's radial stiffness:
+ *     k_ride = k_w cz / (k_w + cz),  k_w = spring_rate + cy (2 h_rc / t)^2.
+ * The second term of k_w is the track change: the carrier moves along
+ * e = (0, +-2 h_rc/t, 1), so its contact point moves sideways by
+ * (2 h_rc/t) zeta; at standstill a tire resists that as a lateral spring cy
+ * (a symmetric motion cannot move the chassis sideways). It is real
+ * physics of a standing car with roll-centre geometry (worth ~3 % of the
+ * frequency here) and is included so the comparison is like for like.
+ * Stiffness matrix, per wheel:
+ *     K = sum k_i [1, -x_i; -x_i, x_i^2] + [0, 0; 0, K_geo],
+ *     K_geo = sum (Fz_i - m_u,i g) dz_i   (dz_i = wheel-centre height minus
+ * sprung CG height, < 0): the tire loads are vertical lines through the
+ * wheel centres, which lie below the CG; pitching the body moves those
+ * lines fore/aft under the CG — the same destabilising gravity term that
+ * puts a roll axis below the CG (about -1.5 % of the pitch stiffness).
+ * Mass matrix: the sprung mass ms and its pitch inertia Iyy, plus
+ *  - the unsprung masses moving fore/aft with the body in pitch (dz_i
+ *    theta_dot), rolling the free wheels (I_w/r^2); the body is free to move
+ *    fore/aft, so the horizontal momentum stays zero: the added inertia is
+ *    sum m_h dz^2 - (sum m_h dz)^2 / (ms + sum m_h), m_h = m_u + I_w/r_d^2;
+ *  - the unsprung masses' share of the vertical motion in the quasi-static
+ *    shape, q = k_w/(k_w + cz) of the corner motion (Rayleigh).
+ * Both are below 1 %. The wheel-hop modes (~10 Hz) are otherwise left out:
+ * their coupling shifts the body modes by ~(f_body/f_hop)^2 ~ 1-2 %. The
+ * 2x2 generalised eigenproblem det(K - w^2 M) = 0 is solved in closed form. */
+typedef struct modes2 {
+    double f[2];      /* [Hz], f[0] < f[1] */
+    double phi[2][2]; /* phi[k] = (Z, theta) of mode k */
+    double naive_f[2]; /* springs in series only, ms and Iyy, no corrections */
+} modes2;
+
+static void solve2(const double K[2][2], const double M[2][2], double f[2], double phi[2][2])
+{
+    double A = M[0][0] * M[1][1] - M[0][1] * M[0][1];
+    double B = -(K[0][0] * M[1][1] + K[1][1] * M[0][0] - 2.0 * K[0][1] * M[0][1]);
+    double C = K[0][0] * K[1][1] - K[0][1] * K[0][1];
+    double D = sqrt(B * B - 4.0 * A * C);
+    double lam[2] = {(-B - D) / (2.0 * A), (-B + D) / (2.0 * A)};
+    for (int k = 0; k < 2; k++) {
+        f[k] = sqrt(lam[k]) / (2.0 * VPI);
+        double r0a = K[0][0] - lam[k] * M[0][0], r0b = K[0][1] - lam[k] * M[0][1];
+        double r1a = K[0][1] - lam[k] * M[0][1], r1b = K[1][1] - lam[k] * M[1][1];
+        double z, th;
+        if (fabs(r0a) + fabs(r0b) > fabs(r1a) + fabs(r1b)) {
+            z = -r0b;
+            th = r0a;
+        } else {
+            z = -r1b;
+            th = r1a;
+        }
+        double n = sqrt(z * z + th * th);
+        phi[k][0] = z / n;
+        phi[k][1] = th / n;
+    }
+}
+
+static void linear_modes(const vd_vehicle_params *p, modes2 *out)
+{
+    valid_geom g;
+    valid_geom_compute(p, &g);
+    double K[2][2] = {{0, 0}, {0, 0}}, M[2][2] = {{g.ms, 0}, {0, p->inertia.pitch}};
+    double Kn[2][2] = {{0, 0}, {0, 0}};
+    double kgeo = 0.0, mh = 0.0, mhz = 0.0, mhzz = 0.0;
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        int ax = valid_axle(i);
+        double kw = carrier_rate(p, i, 1), kt = p->tire[ax].cz;
+        double kr = kw * kt / (kw + kt);
+        double ks = p->suspension[ax].spring_rate, krn = ks * kt / (ks + kt);
+        double x = g.x[i];
+        K[0][0] += kr;
+        K[0][1] -= kr * x;
+        K[1][1] += kr * x * x;
+        Kn[0][0] += krn;
+        Kn[0][1] -= krn * x;
+        Kn[1][1] += krn * x * x;
+        kgeo += (g.fz[i] - g.mu_[i] * VG) * g.dz[i];
+        double q = kw / (kw + kt);
+        M[0][0] += g.mu_[i] * q * q;
+        M[0][1] -= g.mu_[i] * q * q * x;
+        M[1][1] += g.mu_[i] * q * q * x * x;
+        double mhi = g.mu_[i] + p->suspension[ax].wheel_inertia / (g.rd[i] * g.rd[i]);
+        mh += mhi;
+        mhz += mhi * g.dz[i];
+        mhzz += mhi * g.dz[i] * g.dz[i];
+    }
+    K[1][1] += kgeo;
+    K[1][0] = K[0][1];
+    Kn[1][0] = Kn[0][1];
+    M[1][1] += mhzz - mhz * mhz / (g.ms + mh);
+    M[1][0] = M[0][1];
+    solve2(K, M, out->f, out->phi);
+    double Mn[2][2] = {{g.ms, 0}, {0, p->inertia.pitch}}, phin[2][2];
+    solve2(Kn, Mn, out->naive_f, phin);
+}
+
+/* Least-squares period from the zero crossings of a sampled signal:
+ * crossing j at t_j = t_0 + j T/2. Returns T (NaN with < 4 crossings). */
+static double period_from_crossings(const double *y, int n, double dt, int *ncross)
+{
+    double tc[64];
+    int nc = 0;
+    for (int i = 1; i < n && nc < 64; i++)
+        if ((y[i - 1] < 0.0) != (y[i] < 0.0)) {
+            double fr = y[i - 1] / (y[i - 1] - y[i]);
+            tc[nc++] = (i - 1 + fr) * dt;
+        }
+    *ncross = nc;
+    if (nc < 4)
+        return NAN;
+    double sj = 0, st = 0, sjj = 0, sjt = 0;
+    for (int j = 0; j < nc; j++) {
+        sj += j;
+        st += tc[j];
+        sjj += (double)j * j;
+        sjt += j * tc[j];
+    }
+    double half = (nc * sjt - sj * st) / (nc * sjj - sj * sj);
+    return 2.0 * half;
+}
+
+/* valid_suspension_modes
+ *
+ * Physics: release the body from rest in the shape of one linear mode
+ * (amplitude: 10 mm at the corner that moves most; carriers in the
+ * quasi-static series split so wheel hop is hardly excited) with the
+ * dampers off (no_damping: suspension dampers and tire radial damping), so
+ * the free oscillation is undamped and its period is clean. The motion is
+ * projected onto the linear modes (modal filter: eta = Phi^-1 (Z, theta)),
+ * and the period of the excited modal coordinate is fitted by least
+ * squares to its zero crossings over ~4 s (5-6 periods). If the model's
+ * modes differ in shape, the other mode leaks in as a beat; the crossing
+ * fit still returns the excited mode's frequency.
+ *
+ * Tolerance 5 % (issue). The linear model above leaves out the wheel-hop
+ * coupling (~1-2 %) and the amplitude dependence (10 mm, no stops reached);
+ * the neglected effects together stay below 3 %. */
+TEST(valid_suspension_modes)
+{
+    for (int k = 0; k < VALID_NVEH; k++) {
+        static vd_vehicle_params p;
+        if (valid_vehicle(k, &p) != 0)
+            continue;
+        modes2 lm;
+        linear_modes(&p, &lm);
+        valid_geom g;
+        valid_geom_compute(&p, &g);
+        double det = lm.phi[0][0] * lm.phi[1][1] - lm.phi[1][0] * lm.phi[0][1];
+        for (int md = 0; md < 2; md++) {
+            vd_road_params rp;
+            vd_road road;
+            valid_flat_road(&rp, &road, 1.0);
+            static vd_model m;
+            vd_error err;
+            CHECK(vd_model_init(&m, &p, &road, 0.0, 0.0, 0.0, 0.0, &err) == VD_OK);
+            m.sw.no_damping = 1;
+            double z0 = m.s.pos[2];
+            /* scale: 10 mm at the corner that moves most */
+            double cmax = fmax(fabs(lm.phi[md][0] - g.x[0] * lm.phi[md][1]),
+                               fabs(lm.phi[md][0] - g.x[2] * lm.phi[md][1]));
+            double A = 0.010 / cmax;
+            perturb(&m, A * lm.phi[md][0], A * lm.phi[md][1], 0.0, 1);
+            vd_vehicle_inputs in;
+            memset(&in, 0, sizeof in);
+            in.neutral = 1;
+            enum { N = 4500 };
+            static double eta[N];
+            const double dt = 1e-3;
+            int ok = 1;
+            for (int n = 0; n < N; n++) {
+                if (vd_model_step(&m, &in, dt, &err) != VD_OK) {
+                    CHECK_MSG(0, "step failed: %s", err.msg);
+                    ok = 0;
+                    break;
+                }
+                double z = m.s.pos[2] - z0, th = m.s.ang[1];
+                /* eta = Phi^-1 q, Phi = [phi0 phi1] as columns */
+                double e0 = (lm.phi[1][1] * z - lm.phi[1][0] * th) / det;
+                double e1 = (-lm.phi[0][1] * z + lm.phi[0][0] * th) / det;
+                eta[n] = md == 0 ? e0 : e1;
+            }
+            if (!ok)
+                continue;
+            int nc;
+            double T = period_from_crossings(eta, N, dt, &nc);
+            double f = 1.0 / T;
+            /* node of the mode (no vertical motion) at x = Z/theta from the
+             * sprung CG; axles at x_f > 0 and x_r < 0 */
+            double xn = lm.phi[md][0] / lm.phi[md][1];
+            vd_test_report("%s mode %d: measured %.4f Hz (%d crossings), linear %.4f Hz "
+                           "(%+.2f %%); springs-in-series only %.4f Hz; node at x = %.2f m "
+                           "(axles at %.2f / %.2f m)",
+                           valid_vehicle_names[k], md + 1, f, nc, lm.f[md],
+                           100.0 * (f - lm.f[md]) / lm.f[md], lm.naive_f[md], xn, g.x[0],
+                           g.x[2]);
+            CHECK(nc >= 8);
+            CHECK_REL(f, lm.f[md], 0.05);
+        }
+    }
+}
+
+/* ======================================================================== */
+/* Own energy bookkeeping from the state, written from the physics (not from
+ * vd_model_energy): kinetic energy of the chassis (body-frame velocities,
+ * inertia tensor with Ixz), of each carrier (velocity V + W x rho + zeta_dot
+ * e) and wheel spin; potential energy of gravity, suspension springs with
+ * preload and stops, anti-roll bars, tire radial springs (flat road, Z = 0). */
+static double own_energy(const vd_model *m)
+{
+    const vd_vehicle_params *p = m->p;
+    const vd_vehicle_state *s = &m->s;
+    valid_geom g;
+    valid_geom_compute(p, &g);
+    const double *V = s->vel, *W = s->rate;
+    const vd_inertia_params *I = &p->inertia;
+    double e = 0.5 * g.ms * dot3(V, V);
+    e += 0.5 * (I->roll * W[0] * W[0] + I->pitch * W[1] * W[1] + I->yaw * W[2] * W[2]) -
+         I->xz * W[0] * W[2];
+    e += g.ms * VG * s->pos[2];
+    double R[3][3];
+    rot_zyx(s->ang[0], s->ang[1], s->ang[2], R);
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        int ax = valid_axle(i);
+        const vd_suspension_params *sp = &p->suspension[ax];
+        const vd_wheel_state *w = &s->w[i];
+        double ed[3], rho[3], wr[3], v[3];
+        carrier_dir(p, i, ed);
+        rho[0] = g.x[i] + w->zeta * ed[0];
+        rho[1] = g.y[i] + w->zeta * ed[1];
+        rho[2] = g.dz[i] + w->zeta * ed[2];
+        cross3(W, rho, wr);
+        for (int c = 0; c < 3; c++)
+            v[c] = V[c] + wr[c] + w->zeta_dot * ed[c];
+        e += 0.5 * g.mu_[i] * dot3(v, v) + 0.5 * sp->wheel_inertia * w->omega * w->omega;
+        double zc = s->pos[2] + R[2][0] * rho[0] + R[2][1] * rho[1] + R[2][2] * rho[2];
+        e += g.mu_[i] * VG * zc;
+        /* strut force F(z) = P + k z (+ stops) pushes the carrier down; its
+         * potential is the integral from 0: P z + k z^2 / 2 (+ stops) */
+        double z = w->zeta, P = g.fz[i] - g.mu_[i] * VG;
+        e += P * z + 0.5 * sp->spring_rate * z * z;
+        if (z > sp->bump_stop_gap)
+            e += 0.5 * sp->bump_stop_rate * (z - sp->bump_stop_gap) * (z - sp->bump_stop_gap);
+        if (z < -sp->rebound_stop_gap)
+            e += 0.5 * sp->rebound_stop_rate * (z + sp->rebound_stop_gap) *
+                 (z + sp->rebound_stop_gap);
+        double defl = p->tire[ax].radius - zc;
+        if (defl > 0.0)
+            e += 0.5 * p->tire[ax].cz * defl * defl;
+    }
+    for (int ax = 0; ax < 2; ax++) {
+        double t = ax ? p->track_rear : p->track_front;
+        double d = s->w[2 * ax].zeta - s->w[2 * ax + 1].zeta;
+        /* bar: M = k_bar * (d / t) on the roll angle d/t => E = k_bar (d/t)^2 / 2 */
+        e += 0.5 * p->suspension[ax].anti_roll_bar * (d / t) * (d / t);
+    }
+    return e;
+}
+
+/* valid_energy
+ *
+ * Physics: with the dampers and tire radial damping off (no_damping) and
+ * the tangential tire forces off (no_tire_forces: nothing but the radial
+ * tire springs touches the road), gearbox in neutral and brakes released,
+ * the car is a conservative system: springs, stops, bars, tire radial
+ * springs, gravity and the rigid bodies' kinetic energy. Released from a
+ * displaced position (6 mm heave, 0.1 deg pitch, 0.15 deg roll; carriers
+ * in the quasi-static series split) it must keep its total mechanical
+ * energy.
+ *
+ * Definition of drift: E(t) = vd_model_energy(); E_s = energy of the
+ * static equilibrium (the state vd_model_init builds, before the
+ * displacement); the excitation energy E_x = E(0) - E_s. Semi-implicit
+ * (symplectic) Euler does not conserve E exactly but keeps it within a
+ * bounded O(h) oscillation, so the drift is the change of the running mean
+ * over one bounce period T_b (linear estimate) between the first and the
+ * last period of the 5 s run:
+ *     drift = |mean(E over [5 s - T_b, 5 s]) - mean(E over [0, T_b])| / E_x.
+ * Tolerance 1 % (issue). The bounded oscillation max|E - E(0)|/E_x is
+ * reported too.
+ *
+ * Independent bookkeeping: own_energy() above recomputes E from the state
+ * with this file's own geometry; it must agree with vd_model_energy to
+ * 1e-3 E_x at every step (they describe the same energy, so any difference
+ * means one of them misses or miscounts a term). */
+TEST(valid_energy)
+{
+    for (int k = 0; k < VALID_NVEH; k++) {
+        static vd_vehicle_params p;
+        if (valid_vehicle(k, &p) != 0)
+            continue;
+        vd_road_params rp;
+        vd_road road;
+        valid_flat_road(&rp, &road, 1.0);
+        static vd_model m;
+        vd_error err;
+        CHECK(vd_model_init(&m, &p, &road, 0.0, 0.0, 0.0, 0.0, &err) == VD_OK);
+        m.sw.no_damping = 1;
+        m.sw.no_tire_forces = 1;
+        double Es = vd_model_energy(&m), Es_own = own_energy(&m);
+        perturb(&m, 0.006, 0.1 / VDEG, 0.15 / VDEG, 0);
+        double E0 = vd_model_energy(&m), Ex = E0 - Es;
+        double E0_own = own_energy(&m);
+        modes2 lm;
+        linear_modes(&p, &lm);
+        const double dt = 1e-3, dur = 5.0;
+        int N = (int)lround(dur / dt), nT = (int)lround(1.0 / lm.f[0] / dt);
+        vd_vehicle_inputs in;
+        memset(&in, 0, sizeof in);
+        in.neutral = 1;
+        double sum_first = 0.0, sum_last = 0.0, max_osc = 0.0, max_own = 0.0;
+        for (int n = 1; n <= N; n++) {
+            if (vd_model_step(&m, &in, dt, &err) != VD_OK) {
+                CHECK_MSG(0, "step failed: %s", err.msg);
+                break;
+            }
+            double E = vd_model_energy(&m), Eo = own_energy(&m);
+            if (n <= nT)
+                sum_first += E;
+            if (n > N - nT)
+                sum_last += E;
+            if (fabs(E - E0) > max_osc)
+                max_osc = fabs(E - E0);
+            /* compare the energies above their own static levels */
+            double d = fabs((E - Es) - (Eo - Es_own));
+            if (d > max_own)
+                max_own = d;
+        }
+        double drift = fabs(sum_last - sum_first) / nT / Ex;
+        vd_test_report("%s: excitation energy %.4f J; drift of the %.3f s running mean %.4f %%; "
+                       "bounded oscillation max|E-E0| %.3f %% of it",
+                       valid_vehicle_names[k], Ex, nT * dt, 100.0 * drift, 100.0 * max_osc / Ex);
+        vd_test_report("%s: own bookkeeping: E0-Es %.4f J (model %.4f J); max |diff| over "
+                       "the run %.3g J = %.3g %% of E_x",
+                       valid_vehicle_names[k], E0_own - Es_own, Ex, max_own, 100.0 * max_own / Ex);
+        CHECK(Ex > 0.0);
+        CHECK(drift < 0.01);
+        CHECK(max_own < 1e-3 * Ex);
+    }
+}
