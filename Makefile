@@ -7,7 +7,7 @@
 #   CC=clang make   any C17 compiler; OPT=-O0 for a debug build
 
 CC      ?= cc
-OPT     ?= -O2
+OPT     ?= -O3
 BUILD   ?= build
 SAN     ?=
 CSTD     = -std=c17
@@ -39,7 +39,7 @@ $(BUILD)/vdtest: $(OBJ) $(BUILD)/obj/src/main.o
 $(BUILD)/vdtest-tests: $(OBJ) $(TEST_OBJ)
 	$(CC) $(ALLCFLAGS) -o $@ $^ $(LDLIBS)
 
-$(BUILD)/obj/%.o: %.c $(wildcard include/vdtest/*.h) tests/test.h Makefile
+$(BUILD)/obj/%.o: %.c $(wildcard include/vdtest/*.h src/*/*.h tests/*.h tests/*/*.h) Makefile
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c -o $@ $<
 

@@ -158,7 +158,7 @@ abs:
   kp: 10                     # thesis Table 4.1: Kp 10
   ki: 2                      # thesis Table 4.1: Ki 2
   min_speed: 2 m/s           # ABS hands back to the driver below ~7 km/h
-  yaw_moment_rate: 2e6       # Pa/s (20 bar/s): yaw-moment build-up delay (GMA) on the front axle; full 100 bar split only after 5 s. With 50 bar/s the open-loop split-mu stop yaws past 50 deg
+  yaw_moment_rate: 20 bar/s  # yaw-moment build-up delay (GMA) on the front axle; full 100 bar split only after 5 s. With 50 bar/s the open-loop split-mu stop yaws past 50 deg
 
 aero:
   drag_coefficient: 0.31     # S40 II cD 0.31

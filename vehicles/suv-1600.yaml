@@ -160,7 +160,7 @@ abs:
   kp: 10
   ki: 2
   min_speed: 2 m/s           # ABS hands back to the driver below ~7 km/h
-  yaw_moment_rate: 2e6       # Pa/s (20 bar/s): yaw-moment build-up delay (GMA) on the front axle, as on the sedan
+  yaw_moment_rate: 20 bar/s  # yaw-moment build-up delay (GMA) on the front axle, as on the sedan
 
 aero:
   drag_coefficient: 0.40     # boxy SUV of the period

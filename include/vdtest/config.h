@@ -76,6 +76,7 @@ typedef enum vd_dim {
     VD_DIM_DENSITY,    /* kg/m^3 */
     VD_DIM_FREQ,       /* Hz, 1/s */
     VD_DIM_PER_ANGLE,  /* 1/rad, 1/deg (cornering stiffness per load) */
+    VD_DIM_PRESSURE_RATE, /* Pa/s, kPa/s, MPa/s, bar/s */
     VD_DIM_COUNT
 } vd_dim;
 

@@ -17,6 +17,11 @@
  * written (no NUL added); buf needs 24 bytes. NaN -> "nan", Inf -> "inf". */
 int vd_fmt_double(char *buf, double v);
 
+/* Fixed-point with `decimals` (0..9) places, trailing zeros dropped
+ * ("12.5", "0", "-0.001"); -0 prints "0". decimals < 0, non-finite or huge
+ * values fall back to vd_fmt_double. buf needs 32 bytes. */
+int vd_fmt_fixed(char *buf, double v, int decimals);
+
 typedef struct vd_trace vd_trace;
 
 /* Open a trace. Line 1: signal names, line 2: units, then one row per call
@@ -24,6 +29,9 @@ typedef struct vd_trace vd_trace;
 vd_status vd_trace_open(vd_trace **t, const char *path, vd_format fmt, int ncols,
                         const char *const *names, const char *const *units,
                         vd_error *err);
+/* Give each column a fixed resolution 10^-decimals[i] (see vd_fmt_fixed;
+ * -1 keeps 7 significant digits). Call before the first row. */
+vd_status vd_trace_set_decimals(vd_trace *t, const int *decimals, vd_error *err);
 /* Append one row of ncols values. Buffered; no allocation. */
 vd_status vd_trace_row(vd_trace *t, const double *vals, vd_error *err);
 /* Flush, close (checking gzclose), fsync, rename onto the final path, free. */

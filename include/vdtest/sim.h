@@ -48,6 +48,7 @@ typedef struct vd_signal_info {
     const char *unit;
     const char *description;
     int in_default; /* part of the default trace (thesis-style core) */
+    int decimals;   /* trace resolution 10^-decimals in the signal's unit */
 } vd_signal_info;
 
 int vd_signal_count(void);

@@ -1,8 +1,10 @@
 /* vdtest bench — real-time factor of the full model: each scenario runs N
  * times with a 100 Hz csv.gz trace (into a temporary directory, removed
  * afterwards) and N times without a trace, so the output's share is
- * visible. CPU time is the process's (CLOCK_PROCESS_CPUTIME_ID) around the
- * whole vd_run call: set-up, the step loop, formatting, compression. */
+ * visible. The real-time factor uses the CPU time of the simulation loop
+ * (vd_result.cpu_time_s: model, driver, monitors, formatting and
+ * compressing the trace rows); the CPU time of the whole vd_run call (also
+ * model set-up and the trace file's open/fsync/rename) is printed beside it. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -63,15 +65,18 @@ static stats stats_of(double *v, int n)
     return s;
 }
 
-/* n timed runs; cpu[i] per run. Returns VD_OK or the first failure. */
+/* n timed runs; cpu[i] the loop's CPU per run, whole[i] the whole call's
+ * (may be NULL). Returns VD_OK or the first failure. */
 static vd_status time_runs(const vd_scenario *sc, const vd_vehicle_params *veh,
-                           const vd_run_options *ro, int n, double *cpu, vd_result *res,
-                           vd_error *err)
+                           const vd_run_options *ro, int n, double *cpu, double *whole,
+                           vd_result *res, vd_error *err)
 {
     for (int i = 0; i < n; i++) {
         double c0 = vd_cpu_now();
         vd_status st = vd_run(sc, veh, ro, res, err);
-        cpu[i] = vd_cpu_now() - c0;
+        if (whole)
+            whole[i] = vd_cpu_now() - c0;
+        cpu[i] = res->cpu_time_s;
         if (st != VD_OK)
             return st;
     }
@@ -91,7 +96,7 @@ int vd_cmd_bench(int argc, char **argv)
     const char *scen[MAX_SCENARIOS];
     char embedded[2][128];
     char tmpdir[1024] = "", trace[1100] = "";
-    double *cpu_tr = NULL, *cpu_no = NULL;
+    double *cpu_tr = NULL, *cpu_no = NULL, *cpu_whole = NULL;
     vd_scenario *sc = NULL;
     vd_vehicle_params *veh = NULL;
     vd_errlist *errs = NULL;
@@ -146,11 +151,12 @@ int vd_cmd_bench(int argc, char **argv)
 
     cpu_tr = malloc((size_t)nruns * sizeof *cpu_tr);
     cpu_no = malloc((size_t)nruns * sizeof *cpu_no);
+    cpu_whole = malloc((size_t)nruns * sizeof *cpu_whole);
     sc = malloc(sizeof *sc);
     veh = malloc(sizeof *veh);
     errs = malloc(sizeof *errs);
     res = malloc(sizeof *res);
-    if (!cpu_tr || !cpu_no || !sc || !veh || !errs || !res) {
+    if (!cpu_tr || !cpu_no || !cpu_whole || !sc || !veh || !errs || !res) {
         fprintf(stderr, "vdtest bench: out of memory\n");
         rc = VD_EXIT_INTERNAL;
         goto cleanup;
@@ -193,15 +199,15 @@ int vd_cmd_bench(int argc, char **argv)
         vd_status st;
         double warm;
         /* one untimed warm-up run (page faults, caches) */
-        if ((st = time_runs(sc, veh, &without, 1, &warm, res, &err)) != VD_OK ||
-            (st = time_runs(sc, veh, &with, nruns, cpu_tr, res, &err)) != VD_OK) {
+        if ((st = time_runs(sc, veh, &without, 1, &warm, NULL, res, &err)) != VD_OK ||
+            (st = time_runs(sc, veh, &with, nruns, cpu_tr, cpu_whole, res, &err)) != VD_OK) {
             vd_print_error(&err);
             rc = st == VD_ERR_INPUT ? VD_EXIT_USAGE : VD_EXIT_INTERNAL;
             goto cleanup;
         }
         double sim = res->sim_time_s;
         long long steps = res->steps;
-        if ((st = time_runs(sc, veh, &without, nruns, cpu_no, res, &err)) != VD_OK) {
+        if ((st = time_runs(sc, veh, &without, nruns, cpu_no, NULL, res, &err)) != VD_OK) {
             vd_print_error(&err);
             rc = st == VD_ERR_INPUT ? VD_EXIT_USAGE : VD_EXIT_INTERNAL;
             goto cleanup;
@@ -209,6 +215,7 @@ int vd_cmd_bench(int argc, char **argv)
         stats with_s = stats_of(cpu_tr, nruns), without_s = stats_of(cpu_no, nruns);
         print_row(sc->name, sim, steps, with_s);
         print_row("  without trace", sim, steps, without_s);
+        print_row("  whole call, with trace", sim, steps, stats_of(cpu_whole, nruns));
         printf("  trace share of CPU: %.0f %%\n",
                with_s.median > 0 ? 100.0 * (with_s.median - without_s.median) / with_s.median
                                  : 0.0);
@@ -227,6 +234,7 @@ cleanup:
         fprintf(stderr, "%s: cannot remove: %s\n", tmpdir, strerror(errno));
     free(cpu_tr);
     free(cpu_no);
+    free(cpu_whole);
     free(sc);
     free(veh);
     free(errs);

@@ -116,8 +116,17 @@ void cfg_bind_error(cfg_binder *b, const cfg_node *n, const char *fmt, ...)
 /* out = path.name (or name at the top), truncated to n. */
 static int join_path(char *out, size_t n, const char *path, const char *name)
 {
-    int r = path[0] ? snprintf(out, n, "%s.%s", path, name) : snprintf(out, n, "%s", name);
-    return r < 0 || (size_t)r >= n ? -1 : 0;
+    size_t lp = strlen(path), ln = strlen(name), need = (lp ? lp + 1 : 0) + ln + 1;
+    if (need > n)
+        return -1;
+    if (lp) {
+        memcpy(out, path, lp);
+        out[lp] = '.';
+        memcpy(out + lp + 1, name, ln + 1);
+    } else {
+        memcpy(out, name, ln + 1);
+    }
+    return 0;
 }
 
 static void key_names(const cfg_table *t, const char **names, int *n)
@@ -144,8 +153,8 @@ static void list_names(const char *const *names, int n, char *buf, size_t len)
 static const char *unknown_key_text(const cfg_table *t, const char *key, const char *where,
                                     char *buf, size_t n)
 {
-    const char *names[MAX_KEYS];
-    int nn;
+    const char *names[MAX_KEYS] = {0};
+    int nn = 0;
     key_names(t, names, &nn);
     const char *s = cfg_suggest(key, names, nn);
     if (s) {
@@ -758,7 +767,7 @@ static const cfg_key abs_keys[] = {
     NUM(AP, kp, VD_DIM_NONE, R_CC(0, 1e6)),
     NUM(AP, ki, VD_DIM_FREQ, R_CC(0, 1e6)),
     NUM(AP, min_speed, VD_DIM_SPEED, SPEED_MAX),
-    NUM(AP, yaw_moment_rate, VD_DIM_NONE, R_CC(0, 1e9)), /* Pa/s */
+    NUM(AP, yaw_moment_rate, VD_DIM_PRESSURE_RATE, R_CC(0, 1e9)),
 };
 static const cfg_table t_abs = TABLE(abs_keys);
 

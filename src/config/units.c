@@ -110,6 +110,11 @@ static const dim_def dims[VD_DIM_COUNT] = {
                           "1/rad",
                           {"1/rad", "1/deg"},
                           {{"1/rad", 1}, {"1/deg", 180 / PI}}},
+    [VD_DIM_PRESSURE_RATE] = {"pressure rate",
+                              "a",
+                              "Pa/s",
+                              {"Pa/s", "kPa/s", "MPa/s", "bar/s"},
+                              {{"Pa/s", 1}, {"kPa/s", 1e3}, {"MPa/s", 1e6}, {"bar/s", 1e5}}},
 };
 
 static int dim_ok(vd_dim d)

@@ -358,3 +358,48 @@ int vd_fmt_double(char *buf, double v)
     *p++ = digit_pairs[2 * x + 1];
     return (int)(p - buf);
 }
+
+/* Fixed-point with `decimals` places, trailing zeros (and a bare point)
+ * dropped: the value is rounded to the signal's documented resolution
+ * 10^-decimals, so numerical noise far below it prints as "0" and the text
+ * stays short. Rounding: llround(v * 10^d), deterministic for a given
+ * double. Where v * 10^d would exceed 2^53, fewer decimals are used (the
+ * double has no more digits); beyond 2^53 itself, vd_fmt_double. */
+int vd_fmt_fixed(char *buf, double v, int decimals)
+{
+    static const double pow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+    if (decimals < 0 || decimals > 9 || !isfinite(v))
+        return vd_fmt_double(buf, v);
+    double sv = v * pow10[decimals];
+    /* keep the scaled value an exact integer in a double: beyond 2^53 the
+     * resolution asked for is finer than the double itself; give up
+     * decimals then (the text still carries all of the double's digits) */
+    while (!(fabs(sv) < 9007199254740992.0) && decimals > 0)
+        sv = v * pow10[--decimals];
+    if (!(fabs(sv) < 9007199254740992.0))
+        return vd_fmt_double(buf, v);
+    long long q = llround(sv);
+    char tmp[32];
+    int n = 0, neg = q < 0;
+    unsigned long long u = neg ? (unsigned long long)(-q) : (unsigned long long)q;
+    /* digits, least significant first; at least decimals + 1 of them */
+    do {
+        tmp[n++] = (char)('0' + (int)(u % 10));
+        u /= 10;
+    } while (u != 0 || n <= decimals);
+    /* drop trailing zeros of the fraction */
+    int frac = decimals, lo = 0;
+    while (frac > 0 && tmp[lo] == '0') {
+        lo++;
+        frac--;
+    }
+    char *p = buf;
+    if (neg && !(n - lo == 1 && tmp[lo] == '0' && frac == 0))
+        *p++ = '-';
+    for (int i = n - 1; i >= lo; i--) {
+        if (i == lo + frac - 1 && frac > 0)
+            *p++ = '.';
+        *p++ = tmp[i];
+    }
+    return (int)(p - buf);
+}

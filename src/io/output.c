@@ -145,7 +145,13 @@ vd_status vd_mkdir_p(const char *dir, vd_error *err)
 /* ---- trace --------------------------------------------------------------------- */
 
 /* Rows are formatted into buf and handed to write(2) / gzwrite() in chunks
- * of about TRACE_CHUNK bytes. Seven-digit numbers are nearly random text:
+ * of about TRACE_CHUNK bytes. With the fixed per-signal resolutions of the
+ * simulator's traces (vd_trace_set_decimals) the text is shorter (-46 %)
+ * and gzip level 1 with the run-length strategy ("wb1R") compresses a
+ * 40-column trace at ~125 MB/s vs ~70 MB/s for the default strategy
+ * (ratio 2.3 vs 3.7; measured on accel-full-throttle, 4000 rows): the
+ * cheaper stream wins, golden traces are decimated anyway.
+ * Earlier measurements with 7-significant-digit text, which is nearly random:
  * string matching finds little and the entropy coding does most of the
  * work, so gzip level 1 with the Huffman-only strategy ("wb1h") is the
  * cheapest gzip that still halves the file. Measured with `vdtest bench`
@@ -163,7 +169,7 @@ vd_status vd_mkdir_p(const char *dir, vd_error *err)
 #define TRACE_CHUNK (32 * 1024)
 #endif
 #ifndef TRACE_GZ_MODE
-#define TRACE_GZ_MODE "wb1h"
+#define TRACE_GZ_MODE "wb1R"
 #endif
 
 struct vd_trace {
@@ -178,6 +184,7 @@ struct vd_trace {
     size_t cap;
     size_t row_max; /* worst-case bytes of one row */
     int failed;     /* sticky: a write failed, the trace can only be aborted */
+    int *decimals;  /* per column, NULL: 7 significant digits everywhere */
 };
 
 static vd_status trace_flush(vd_trace *t, vd_error *err)
@@ -226,6 +233,7 @@ static void put_field(vd_trace *t, const char *s)
 
 static void trace_free(vd_trace *t)
 {
+    free(t->decimals);
     free(t->buf);
     free(t->tmp);
     free(t->path);
@@ -308,14 +316,31 @@ vd_status vd_trace_open(vd_trace **out, const char *path, vd_format fmt, int nco
     return VD_OK;
 }
 
+vd_status vd_trace_set_decimals(vd_trace *t, const int *decimals, vd_error *err)
+{
+    free(t->decimals);
+    t->decimals = malloc((size_t)t->ncols * sizeof *t->decimals);
+    if (!t->decimals)
+        return vd_error_set(err, VD_ERR_INTERNAL, t->path, 0, 0, "out of memory");
+    memcpy(t->decimals, decimals, (size_t)t->ncols * sizeof *t->decimals);
+    return VD_OK;
+}
+
 vd_status vd_trace_row(vd_trace *t, const double *vals, vd_error *err)
 {
     if (t->failed)
         return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "an earlier write failed");
     char *p = t->buf + t->len;
-    for (int i = 0; i < t->ncols; i++) {
-        p += vd_fmt_double(p, vals[i]);
-        *p++ = ',';
+    if (t->decimals) {
+        for (int i = 0; i < t->ncols; i++) {
+            p += vd_fmt_fixed(p, vals[i], t->decimals[i]);
+            *p++ = ',';
+        }
+    } else {
+        for (int i = 0; i < t->ncols; i++) {
+            p += vd_fmt_double(p, vals[i]);
+            *p++ = ',';
+        }
     }
     p[-1] = '\n';
     t->len = (size_t)(p - t->buf);

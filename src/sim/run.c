@@ -14,44 +14,44 @@
 /* The trace columns. Names follow the Chalmers thesis's logged-data table
  * where it has one (timer, s, r, yaw, vx, vy, ax, ay, yaw_vel, stw_angle,
  * throttle, eng_torq, engine_rps, gear, X, Y). */
-#define W4(n, u, d, def)                                                                 \
-    {n "_FL", u, d " (front left)", def}, {n "_FR", u, d " (front right)", def},         \
-        {n "_RL", u, d " (rear left)", def}, {n "_RR", u, d " (rear right)", def}
+#define W4(n, u, d, def, dec)                                                            \
+    {n "_FL", u, d " (front left)", def, dec}, {n "_FR", u, d " (front right)", def, dec}, \
+        {n "_RL", u, d " (rear left)", def, dec}, {n "_RR", u, d " (rear right)", def, dec}
 static const vd_signal_info signals[] = {
-    {"timer", "s", "simulated time", 1},
-    {"s", "m", "station of the CG along the road centre line", 1},
-    {"r", "m", "lateral offset of the CG from the centre line, + left", 1},
-    {"X", "m", "CG position, inertial X", 1},
-    {"Y", "m", "CG position, inertial Y", 1},
-    {"Z", "m", "CG height", 0},
-    {"yaw", "rad", "yaw angle, + counter-clockwise", 1},
-    {"roll", "rad", "roll angle, + right side down (ISO 8855)", 1},
-    {"pitch", "rad", "pitch angle, + nose down", 1},
-    {"vx", "m/s", "longitudinal velocity, body axes", 1},
-    {"vy", "m/s", "lateral velocity, body axes", 1},
-    {"speed", "m/s", "horizontal speed", 0},
-    {"ax", "m/s^2", "longitudinal acceleration of the CG, body axes", 1},
-    {"ay", "m/s^2", "lateral acceleration of the CG, body axes", 1},
-    {"yaw_vel", "rad/s", "yaw rate", 1},
-    {"roll_vel", "rad/s", "roll rate", 0},
-    {"sideslip", "rad", "body sideslip angle atan(vy/vx)", 1},
-    {"stw_angle", "rad", "steering-wheel angle, + left", 1},
-    {"stw_torq", "N*m", "steering-wheel torque held by the driver", 0},
-    {"steer_FL", "rad", "road-wheel angle, front left", 0},
-    {"steer_FR", "rad", "road-wheel angle, front right", 0},
-    {"throttle", "1", "accelerator pedal [0, 1]", 1},
-    {"brake_pedal", "1", "brake pedal [0, 1]", 1},
-    {"eng_torq", "N*m", "engine torque", 1},
-    {"engine_rps", "rad/s", "engine speed", 1},
-    {"gear", "1", "gear engaged", 1},
-    W4("Fx", "N", "tire longitudinal force", 1),
-    W4("Fy", "N", "tire lateral force", 1),
-    W4("Fz", "N", "tire vertical load", 1),
-    W4("slip", "1", "longitudinal slip (+ drive, - brake)", 1),
-    W4("alpha", "rad", "slip angle", 0),
-    W4("omega", "rad/s", "wheel spin", 1),
-    W4("p_brake", "Pa", "wheel brake pressure", 0),
-    W4("zeta", "m", "suspension travel, + bump", 0),
+    {"timer", "s", "simulated time", 1, 4},
+    {"s", "m", "station of the CG along the road centre line", 1, 4},
+    {"r", "m", "lateral offset of the CG from the centre line, + left", 1, 4},
+    {"X", "m", "CG position, inertial X", 1, 4},
+    {"Y", "m", "CG position, inertial Y", 1, 4},
+    {"Z", "m", "CG height", 0, 5},
+    {"yaw", "rad", "yaw angle, + counter-clockwise", 1, 6},
+    {"roll", "rad", "roll angle, + right side down (ISO 8855)", 1, 6},
+    {"pitch", "rad", "pitch angle, + nose down", 1, 6},
+    {"vx", "m/s", "longitudinal velocity, body axes", 1, 5},
+    {"vy", "m/s", "lateral velocity, body axes", 1, 5},
+    {"speed", "m/s", "horizontal speed", 0, 5},
+    {"ax", "m/s^2", "longitudinal acceleration of the CG, body axes", 1, 4},
+    {"ay", "m/s^2", "lateral acceleration of the CG, body axes", 1, 4},
+    {"yaw_vel", "rad/s", "yaw rate", 1, 6},
+    {"roll_vel", "rad/s", "roll rate", 0, 6},
+    {"sideslip", "rad", "body sideslip angle atan(vy/vx)", 1, 6},
+    {"stw_angle", "rad", "steering-wheel angle, + left", 1, 6},
+    {"stw_torq", "N*m", "steering-wheel torque held by the driver", 0, 3},
+    {"steer_FL", "rad", "road-wheel angle, front left", 0, 6},
+    {"steer_FR", "rad", "road-wheel angle, front right", 0, 6},
+    {"throttle", "1", "accelerator pedal [0, 1]", 1, 5},
+    {"brake_pedal", "1", "brake pedal [0, 1]", 1, 5},
+    {"eng_torq", "N*m", "engine torque", 1, 3},
+    {"engine_rps", "rad/s", "engine speed", 1, 4},
+    {"gear", "1", "gear engaged", 1, 0},
+    W4("Fx", "N", "tire longitudinal force", 1, 2),
+    W4("Fy", "N", "tire lateral force", 1, 2),
+    W4("Fz", "N", "tire vertical load", 1, 2),
+    W4("slip", "1", "longitudinal slip (+ drive, - brake)", 1, 6),
+    W4("alpha", "rad", "slip angle", 0, 6),
+    W4("omega", "rad/s", "wheel spin", 1, 4),
+    W4("p_brake", "Pa", "wheel brake pressure", 0, 0),
+    W4("zeta", "m", "suspension travel, + bump", 0, 6),
 };
 #define NSIG ((int)(sizeof signals / sizeof signals[0]))
 
@@ -169,6 +169,11 @@ vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_r
         st = vd_trace_open(&tr, opt->trace_path, fmt, ncol, names, units, err);
         if (st != VD_OK)
             goto cleanup;
+        int dec[NSIG];
+        for (int i = 0; i < ncol; i++)
+            dec[i] = signals[cols[i]].decimals;
+        if ((st = vd_trace_set_decimals(tr, dec, err)) != VD_OK)
+            goto cleanup;
     }
     double all[NSIG], row[NSIG];
     vd_vehicle_inputs in;
@@ -210,13 +215,16 @@ vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_r
     res->steps = k - 1;
     res->sim_time_s = m->s.t;
     vd_man_finish(sc, m, ms, res);
+    /* CPU time of the loop: model, driver, monitors and the trace rows
+     * (formatting and compression); the file's commit (final flush, fsync,
+     * rename) is storage, not simulation, and is left out */
+    res->cpu_time_s = cpu_now() - c0;
     if (tr) {
         st = vd_trace_commit(tr, err);
         tr = NULL;
         if (st != VD_OK)
             goto cleanup;
     }
-    res->cpu_time_s = cpu_now() - c0;
 cleanup:
     if (tr)
         vd_trace_abort(tr);

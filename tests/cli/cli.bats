@@ -99,16 +99,19 @@ setup() {
 @test "signals: a table with a header and name, unit, description per row" {
     run --separate-stderr "$VDTEST" signals
     [ "$status" -eq 0 ]
-    [[ "${lines[0]}" =~ ^NAME\ +UNIT\ +DESCRIPTION$ ]]
+    [[ "${lines[0]}" =~ ^NAME\ +UNIT\ +DEFAULT\ +DESCRIPTION$ ]]
     [ "${#lines[@]}" -gt 20 ]
     # the thesis-style names the design asks for
     for sig in timer vx vy ax ay yaw_vel stw_angle gear Fz_FL Fx_RR; do
         printf '%s\n' "${lines[@]}" | grep -q "^$sig "
     done
-    # every row has at least three fields
+    # every row: name, unit, yes/-, a description
     for ((i = 1; i < ${#lines[@]}; i++)); do
-        [ "$(echo "${lines[$i]}" | awk '{print NF}')" -ge 3 ]
+        echo "${lines[$i]}" | awk 'NF < 4 || ($3 != "yes" && $3 != "-") { exit 1 }'
     done
+    # the default set is a proper, non-empty subset
+    ndef=$(printf '%s\n' "${lines[@]}" | awk 'NR > 1 && $3 == "yes"' | wc -l)
+    [ "$ndef" -gt 0 ] && [ "$ndef" -lt $((${#lines[@]} - 1)) ]
 }
 
 @test "signals takes no arguments" {

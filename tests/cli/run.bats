@@ -34,11 +34,11 @@ copy_inputs() {
     [[ "$stderr" == *"simulated"*"CPU"*"real time) -> out/braking-100-0-abs/" ]]
 }
 
-@test "trace: header = vdtest signals, units line, rows = sim time x rate + 1" {
+@test "trace: header = the default set of vdtest signals, units line, rows = sim time x rate + 1" {
     run "$VDTEST" run "$BRAKING" -o o
     [ "$status" -le 1 ]
-    names="$("$VDTEST" signals | tail -n +2 | awk '{print $1}' | paste -sd, -)"
-    units="$("$VDTEST" signals | tail -n +2 | awk '{print $2}' | paste -sd, -)"
+    names="$("$VDTEST" signals | awk 'NR > 1 && $3 == "yes" {print $1}' | paste -sd, -)"
+    units="$("$VDTEST" signals | awk 'NR > 1 && $3 == "yes" {print $2}' | paste -sd, -)"
     [ "$(zcat o/trace.csv.gz | sed -n 1p)" = "$names" ]
     [ "$(zcat o/trace.csv.gz | sed -n 2p)" = "$units" ]
     rows=$(($(zcat o/trace.csv.gz | wc -l) - 2))
@@ -57,6 +57,15 @@ for line in sys.stdin:
     for f in line.strip().split(","):
         digits = f.split("e")[0].lstrip("-").replace(".", "").strip("0")
         assert len(digits) <= 7, f'
+}
+
+@test "--set simulation.signals=all: every signal of vdtest signals, in order" {
+    run "$VDTEST" run "$BRAKING" -o o --set simulation.signals=all --format csv
+    [ "$status" -le 1 ]
+    names="$("$VDTEST" signals | awk 'NR > 1 {print $1}' | paste -sd, -)"
+    [ "$(sed -n 1p o/trace.csv)" = "$names" ]
+    ncol=$(echo "$names" | awk -F, '{print NF}')
+    tail -n +3 o/trace.csv | awk -F, -v n="$ncol" 'NF != n { exit 1 }'
 }
 
 @test "summary.json parses and has every documented key" {
