@@ -160,7 +160,7 @@ abs:
   kp: 10
   ki: 2
   min_speed: 2 m/s           # ABS hands back to the driver below ~7 km/h
-  yaw_moment_rate: 20 bar/s  # yaw-moment build-up delay (GMA) on the front axle, as on the sedan
+  yaw_moment_rate: 10 bar/s  # yaw-moment build-up delay (GMA), stronger than the sedan's 20 bar/s as ABS calibrations for high-CG cars are: with 20 bar/s the open-loop split-mu stop (braking-split-mu-abs with this car) yaws 44 deg, with 10 bar/s 10 deg (65.9 m)
 
 aero:
   drag_coefficient: 0.40     # boxy SUV of the period

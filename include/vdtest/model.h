@@ -100,6 +100,7 @@ typedef struct vd_model_geom {
     double iw[VD_NWHEEL];         /* spin inertia [kg m^2] */
     double drive_share[VD_NWHEEL];/* fraction of driveshaft torque per wheel [-] */
     vd_tire_coef tc[2];           /* tire load laws per axle */
+    vd_curve conv_cap;            /* converter pump capacity 1/K^2 vs speed ratio */
     double cg_offset[3];          /* total CG - sprung CG at rest, body axes [m] */
 } vd_model_geom;
 

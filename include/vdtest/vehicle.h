@@ -110,7 +110,10 @@ typedef struct vd_engine_params {
 
 typedef struct vd_converter_params {
     /* Torque converter: pump torque Tp = (w_p / K(SR))^2, turbine torque
-     * Tt = TR(SR) * Tp, SR = w_t / w_p. */
+     * Tt = TR(SR) * Tp, SR = w_t / w_p. The capacity 1/K^2 is interpolated
+     * linearly between the K points (so a large last K means ~no torque at
+     * SR = 1). The turbine (with the gearbox input) turns with the driven
+     * wheels; its inertia is added to theirs through the total ratio. */
     vd_curve k_factor;     /* capacity factor K [rad/s/sqrt(N m)] vs speed ratio SR */
     vd_curve torque_ratio; /* TR [-] vs speed ratio SR */
     double turbine_inertia; /* [kg m^2] */
@@ -124,7 +127,9 @@ typedef struct vd_gearbox_params {
     double upshift_speed_full;   /* upshift at this engine-side (turbine) speed at full throttle [rad/s] */
     double upshift_speed_light;  /* ... at zero throttle [rad/s] */
     double downshift_speed;      /* downshift below this turbine speed after the shift [rad/s] */
-    double shift_time;           /* torque interruption / minimum time between shifts [s] */
+    double shift_time;           /* minimum time between two shifts [s] (shifts themselves
+                                  * are instantaneous ratio changes; the converter
+                                  * absorbs the speed step) */
 } vd_gearbox_params;
 
 typedef struct vd_powertrain_params {

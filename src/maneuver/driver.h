@@ -35,7 +35,9 @@ typedef struct vd_man_state {
     /* step steer */
     double r_peak, t_peak, t90, ss_n, ss_r, ss_ay, ss_beta, ss_roll, ss_delta, ss_v;
     int n_hist;
-    double r_hist[16384]; /* yaw rate after the steer step, every step */
+    double hist_dt;       /* sample interval of r_hist [s] (>= 1 ms) */
+    double next_hist;     /* time of the next sample [s] */
+    double r_hist[16384]; /* yaw rate after the 50 % steer point */
     /* steady circle */
     int point;
     vd_man_point pts[VD_MAN_MAX_POINTS];

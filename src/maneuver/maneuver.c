@@ -245,9 +245,18 @@ int vd_man_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
         break;
     }
     case VD_MAN_STEP_STEER: {
+        /* yaw-rate history from the 50 % steer point, sampled every
+         * max(dt, 1 ms): 16 s of it fit whatever the step */
         double t50 = mp->steer_start + 0.5 * mp->steer_ramp;
-        if (t >= t50 && ms->n_hist < (int)(sizeof ms->r_hist / sizeof ms->r_hist[0]))
+        if (ms->n_hist == 0) {
+            ms->hist_dt = dt > 1e-3 ? dt : 1e-3;
+            ms->next_hist = t50;
+        }
+        if (t >= ms->next_hist - 0.5 * dt &&
+            ms->n_hist < (int)(sizeof ms->r_hist / sizeof ms->r_hist[0])) {
             ms->r_hist[ms->n_hist++] = s->rate[2];
+            ms->next_hist = t50 + ms->n_hist * ms->hist_dt;
+        }
         if (t > sc->simulation.duration - 1.0) {
             ms->ss_n += 1.0;
             ms->ss_r += s->rate[2];
@@ -345,8 +354,7 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
         double n = ms->ss_n > 0 ? ms->ss_n : NAN;
         double r = ms->ss_r / n, ay = ms->ss_ay / n, v = ms->ss_v / n;
         double delta = ms->ss_delta / n;
-        double t50 = mp->steer_start + 0.5 * mp->steer_ramp;
-        double dt = sc->simulation.dt;
+        double dt = ms->hist_dt;
         double t90 = NAN, tpk = NAN, rpk = 0.0;
         for (int i = 0; i < ms->n_hist; i++) {
             double ri = ms->r_hist[i] * (r < 0 ? -1.0 : 1.0);
@@ -369,7 +377,6 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
         kpi(res, "roll_gradient_deg_per_g", ms->ss_roll / n * DEG / (ay / G_ACC));
         kpi(res, "understeer_gradient_deg_per_g",
             (delta - p->wheelbase * r / v) * DEG / (ay / G_ACC));
-        (void)t50;
         break;
     }
     case VD_MAN_STEADY_CIRCLE: {

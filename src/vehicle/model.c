@@ -239,6 +239,7 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
     }
     for (int a = 0; a < 2; a++)
         vd_tire_prepare(&p->tire[a], &g->tc[a]);
+    vd_converter_capacity(&p->powertrain.converter, &g->conv_cap);
     g->cg_offset[0] = -xs;
     g->cg_offset[1] = 0.0;
     g->cg_offset[2] = p->cg_height - g->hs;
@@ -432,12 +433,17 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         vd_wheel_out *wo = &out->w[i];
         double tdrive = g->drive_share[i] * dr.shaft_torque;
         double kd = g->drive_share[i] * g->drive_share[i] * kd_common;
+        /* the turbine and gearbox input turn with the driven wheels:
+         * their inertia, reflected through the total ratio, is shared out
+         * like the torque (kinetic energy J_t w_t^2 / 2 with w_t = G sum s_i w_i) */
+        double iw = g->iw[i] + g->drive_share[i] * dr.ratio * dr.ratio *
+                                   p->powertrain.converter.turbine_inertia;
         double tb = g->brake_gain[i] * w->p_brake;
         wo->drive_torque = tdrive;
         if (m->sw.no_tire_forces || fz[i] <= 0.0) {
             /* free wheel: only drive and brake act; deflections relax */
-            double wf = (g->iw[i] * w->omega + h * tdrive) / (g->iw[i] - h * kd);
-            double lim = h * tb / (g->iw[i] - h * kd);
+            double wf = (iw * w->omega + h * tdrive) / (iw - h * kd);
+            double lim = h * tb / (iw - h * kd);
             if (fabs(wf) <= lim) {
                 wf = 0.0;
                 wo->locked = tb > 0.0;
@@ -464,13 +470,13 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         double A = -vstar * tf.shx * t->cx / Dx, B = -tf.f / Dx;
         double a11 = 1.0 - h * A, a12 = h * B * rd[i];
         double a21 = h * rd[i] * (t->cx + t->dx * A);
-        double a22 = g->iw[i] - h * kd - h * rd[i] * rd[i] * t->dx * B;
+        double a22 = iw - h * kd - h * rd[i] * rd[i] * t->dx * B;
         double wspeed = rd[i] * fabs(w->omega);
         double fade = (wspeed - 0.1) / 0.4;
         fade = fade < 0.0 ? 0.0 : (fade > 1.0 ? 1.0 : fade);
         double troll = -t->rolling_resistance * fz[i] * rs[i] * fade * (w->omega > 0 ? 1.0 : -1.0);
         double b1 = w->xe + h * B * vxc[i];
-        double b2 = g->iw[i] * w->omega - h * kd * w->omega + h * (tdrive + troll) -
+        double b2 = iw * w->omega - h * kd * w->omega + h * (tdrive + troll) -
                     h * rd[i] * t->dx * B * vxc[i];
         double det = a11 * a22 - a12 * a21;
         double om = (a11 * b2 - a21 * b1) / det;
@@ -568,12 +574,13 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
             Q[k] += T[k];
             ftot[k] += Fb[k];
         }
-        /* moment: rho x (F + G) + (contact - rho) x F */
+        /* moment: rho x (F + G) + (contact - rho) x F + the tire's
+         * aligning torque about the road normal */
         double M2[3];
         cross(r, T, M);
         cross(dc, Fb, M2);
         for (int k = 0; k < 3; k++)
-            Q[3 + k] += M[k] + M2[k];
+            Q[3 + k] += M[k] + M2[k] + out->w[i].mz * nr[i][k];
         Qz[i] += dot(e, T);
     }
     /* chassis velocity terms */

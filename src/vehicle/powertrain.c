@@ -19,40 +19,52 @@ static double turbine_speed(const vd_model_geom *g, const vd_vehicle_state *s, d
 
 /* Converter pump/turbine torques for pump speed wp, turbine speed wt, and
  * their partial derivatives dTp/dwp and dTt/dwt (analytic, from the slopes
- * of the piecewise-linear K-factor and torque-ratio curves). */
-static void converter(const vd_converter_params *c, double wp, double wt, double *tp, double *tt,
-                      double *dtp_dwp, double *dtt_dwt)
+ * of the piecewise-linear curves). The pump capacity c = 1/K^2 is what is
+ * interpolated (cap, made from the K-factor points at set-up): it falls
+ * smoothly to ~0 at speed ratio 1, where interpolating K itself towards its
+ * huge last value would make the capacity drop off a cliff just past the
+ * coupling point (a kink 80x steeper than the rest, which the 1 ms step
+ * cannot resolve). */
+static void converter(const vd_curve *cap, const vd_converter_params *c, double wp, double wt,
+                      double *tp, double *tt, double *dtp_dwp, double *dtt_dwt)
 {
-    double dk, dtr;
+    double dc, dtr;
     if (wp >= wt && wp > 1e-6) {
         double sr = wt > 0.0 ? wt / wp : 0.0;
-        double k = vd_curve_eval_d(&c->k_factor, sr, &dk);
+        double k2 = vd_curve_eval_d(cap, sr, &dc);
         double tr = vd_curve_eval_d(&c->torque_ratio, sr, &dtr);
         if (wt <= 0.0)
-            dk = dtr = 0.0;
-        double q = wp / k;
-        *tp = q * q;
+            dc = dtr = 0.0;
+        *tp = k2 * wp * wp;
         *tt = tr * *tp;
-        /* Tp = wp^2 / K(SR)^2, SR = wt/wp */
+        /* Tp = c(SR) wp^2, SR = wt/wp */
         double dsr_dwp = -sr / wp, dsr_dwt = 1.0 / wp;
-        double dtp_dsr = -2.0 * *tp / k * dk;
-        *dtp_dwp = 2.0 * *tp / wp + dtp_dsr * dsr_dwp;
+        double dtp_dsr = dc * wp * wp;
+        *dtp_dwp = 2.0 * k2 * wp + dtp_dsr * dsr_dwp;
         *dtt_dwt = (dtr * *tp + tr * dtp_dsr) * dsr_dwt;
     } else if (wt > 1e-6) {
         /* overrun: the turbine drives the pump, no multiplication */
         double sr = wp > 0.0 ? wp / wt : 0.0;
-        double k = vd_curve_eval_d(&c->k_factor, sr, &dk);
+        double k2 = vd_curve_eval_d(cap, sr, &dc);
         if (wp <= 0.0)
-            dk = 0.0;
-        double q = wt / k;
-        *tp = -q * q;
+            dc = 0.0;
+        *tp = -k2 * wt * wt;
         *tt = *tp;
-        double dtp_dsr = 2.0 * q * q / k * dk;
+        double dtp_dsr = -dc * wt * wt;
         *dtp_dwp = dtp_dsr / wt;
-        *dtt_dwt = -2.0 * q * q / wt + dtp_dsr * (-sr / wt);
+        *dtt_dwt = -2.0 * k2 * wt + dtp_dsr * (-sr / wt);
     } else {
         *tp = *tt = 0.0;
         *dtp_dwp = *dtt_dwt = 0.0;
+    }
+}
+
+void vd_converter_capacity(const vd_converter_params *c, vd_curve *cap)
+{
+    cap->n = c->k_factor.n;
+    for (int i = 0; i < cap->n; i++) {
+        cap->x[i] = c->k_factor.x[i];
+        cap->y[i] = 1.0 / (c->k_factor.y[i] * c->k_factor.y[i]);
     }
 }
 
@@ -93,7 +105,7 @@ void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g,
         d->shaft_torque = 0.0;
         return;
     }
-    converter(&p->converter, we, wt, &tp, &tt, &d->dpump_dwe, &d->dturb_dwt);
+    converter(&g->conv_cap, &p->converter, we, wt, &tp, &tt, &d->dpump_dwe, &d->dturb_dwt);
     d->pump_torque = tp;
     d->turbine_torque = tt;
     d->shaft_torque = tt * ratio * gb->efficiency;

@@ -37,18 +37,30 @@ static double engine(const vd_engine_params *e, double we, double th)
     return t;
 }
 
-/* Torque converter, pump speed wp, turbine speed wt: drive Tp = (wp/K)^2,
- * Tt = TR Tp at SR = wt/wp; overrun (wt > wp) Tp = Tt = -(wt/K(wp/wt))^2. */
+/* Torque converter, pump speed wp, turbine speed wt: drive Tp = c wp^2,
+ * Tt = TR Tp at SR = wt/wp; overrun (wt > wp) Tp = Tt = -c(wp/wt) wt^2.
+ * The capacity c = 1/K^2 is interpolated linearly between the K points
+ * (vehicle.h: that is the definition of the K-factor table). */
+static double capacity(const vd_curve *k, double sr)
+{
+    if (sr <= k->x[0])
+        return 1.0 / (k->y[0] * k->y[0]);
+    for (int i = 1; i < k->n; i++)
+        if (sr < k->x[i]) {
+            double c0 = 1.0 / (k->y[i - 1] * k->y[i - 1]), c1 = 1.0 / (k->y[i] * k->y[i]);
+            return c0 + (c1 - c0) * (sr - k->x[i - 1]) / (k->x[i] - k->x[i - 1]);
+        }
+    return 1.0 / (k->y[k->n - 1] * k->y[k->n - 1]);
+}
+
 static void conv(const vd_converter_params *c, double wp, double wt, double *tp, double *tt)
 {
     if (wp >= wt && wp > 1e-6) {
         double sr = wt > 0.0 ? wt / wp : 0.0;
-        double q = wp / table(&c->k_factor, sr);
-        *tp = q * q;
+        *tp = capacity(&c->k_factor, sr) * wp * wp;
         *tt = table(&c->torque_ratio, sr) * *tp;
     } else if (wt > 1e-6) {
-        double q = wt / table(&c->k_factor, wp > 0.0 ? wp / wt : 0.0);
-        *tp = *tt = -q * q;
+        *tp = *tt = -capacity(&c->k_factor, wp > 0.0 ? wp / wt : 0.0) * wt * wt;
     } else {
         *tp = *tt = 0.0;
     }
@@ -57,6 +69,7 @@ static void conv(const vd_converter_params *c, double wp, double wt, double *tp,
 typedef struct pm_result {
     double t100, t60, t402;
     double max_use;    /* launch: max of drive force / tire peak force on a driven axle [-] */
+    double t_limited;  /* time spent with the drive force capped at the tires' peak [s] */
     double v_traction; /* launch: highest speed at which the demand exceeded the peak [km/h] */
     int shifts;
     double shift_v[VD_MAX_GEARS]; /* speed at each upshift [m/s] */
@@ -103,13 +116,14 @@ static void point_mass(const vd_vehicle_params *p, double throttle, pm_result *o
         conv(&pt->converter, we, wt, &tp, &tt);
         double te = engine(&pt->engine, we, throttle);
         double fdrive = tt * ratio * gb->efficiency * kfor;
+        double fcap = 1e30; /* what the driven tires can carry (peak force) */
         /* during the launch (first gear, before the first upshift): would
          * the driven tires carry this force? Demand per driven axle over the
          * tire peak F_M (TMeasy, degressive) at the axle load with the
          * quasi-static fore/aft transfer F h / L. (Later, each instantaneous
          * upshift dumps the engine's inertia through the converter: a spike
          * of a few tens of ms that is not a launch property.) */
-        for (int ax = 0; ax < 2 && o->shifts == 0; ax++) {
+        for (int ax = 0; ax < 2; ax++) {
             double sh = share[2 * ax] + share[2 * ax + 1];
             if (sh <= 0.0)
                 continue;
@@ -121,10 +135,19 @@ static void point_mass(const vd_vehicle_params *p, double throttle, pm_result *o
                                                           ti->fz_nom)
                                  : 0.0;
             double use = fm > 0.0 ? sh * fdrive / fm : 1e9;
-            if (use > o->max_use)
-                o->max_use = use;
-            if (use > 1.0 && v * 3.6 > o->v_traction)
-                o->v_traction = v * 3.6;
+            if (o->shifts == 0) {
+                if (use > o->max_use)
+                    o->max_use = use;
+                if (use > 1.0 && v * 3.6 > o->v_traction)
+                    o->v_traction = v * 3.6;
+            }
+            /* the whole drive force is limited by the axle that saturates first */
+            if (fm / sh < fcap)
+                fcap = fm / sh;
+        }
+        if (fdrive > fcap) {
+            fdrive = fcap;
+            o->t_limited += h;
         }
         double frr = 0.0;
         for (int i = 0; i < VD_NWHEEL; i++) {
@@ -132,7 +155,10 @@ static void point_mass(const vd_vehicle_params *p, double throttle, pm_result *o
             fade = fade < 0.0 ? 0.0 : (fade > 1.0 ? 1.0 : fade);
             frr += p->tire[valid_axle(i)].rolling_resistance * g.fz[i] * g.rs[i] / g.rd[i] * fade;
         }
-        double acc = (fdrive - frr - q * v * v) / m_eff;
+        /* the turbine (with the gearbox input) turns at v kin ratio: its
+         * inertia adds J_t (kin ratio)^2 to the mass, as in the model */
+        double kr = kin * ratio;
+        double acc = (fdrive - frr - q * v * v) / (m_eff + pt->converter.turbine_inertia * kr * kr);
         if (v <= 0.0 && acc < 0.0)
             acc = 0.0;
         we += h * (te - tp) / pt->engine.inertia;
@@ -173,15 +199,23 @@ static void point_mass(const vd_vehicle_params *p, double throttle, pm_result *o
 /* valid_acceleration_point_mass
  *
  * Test: the shipped full-throttle scenario (accel-full-throttle) for both
- * vehicles; its 0-100 km/h time must agree with the point mass above within
- * 5 % (issue). What the full model has and the point mass has not: tire
- * slip (2-5 % on the driven wheels: the turbine turns faster than v/r_d, so
- * the converter runs at a slightly higher speed ratio and the gearbox shifts
- * a little earlier), the fore/aft load transfer, suspension squat and pitch,
- * tire deflection dynamics. With enough traction these cost a few per cent
- * at most; a larger gap means the drivetrain's torque does not reach the
- * road (a traction limit or a drivetrain error). 0-60 km/h and the 402 m
- * time are reported alongside. */
+ * vehicles against the point mass above. What the full model has and the
+ * point mass has not: tire slip (1-4 % on the driven wheels: the turbine
+ * turns faster than v/r_d, so the converter runs at a slightly higher speed
+ * ratio and the gearbox shifts a little earlier), fore/aft load transfer,
+ * suspension squat and pitch, tire deflection dynamics. With enough
+ * traction these cost a few per cent; a larger gap means the drivetrain's
+ * torque does not reach the road (a traction limit or a drivetrain error).
+ * Traction: the point mass compares its drive force per driven axle with
+ * the tires' peak force F_M at the quasi-static axle load (fore/aft
+ * transfer F h / L) and carries at most that (a friction limit, not a slip
+ * model): a FWD launch at full throttle asks for more than the front tires
+ * have, and the real car spins its wheels. The point mass is then an upper
+ * bound on the acceleration, the model sits a little below it (its tires
+ * run past the peak, towards the sliding force).
+ * Assertions (5 %, the issue's tolerance): the 0-100 km/h time and the
+ * 60-100 km/h segment within 5 % of the point mass.
+ * 0-60 km/h and the 402 m time are reported alongside. */
 TEST(valid_acceleration_point_mass)
 {
     for (int k = 0; k < VALID_NVEH; k++) {
@@ -218,13 +252,12 @@ TEST(valid_acceleration_point_mass)
                        valid_vehicle_names[k], seg, pseg, 100.0 * (seg - pseg) / pseg, pm.max_use,
                        pm.v_traction);
         CHECK_REL(seg, pseg, 0.05);
-        if (pm.max_use <= 1.0) {
-            CHECK_REL(t100, pm.t100, 0.05);
-        } else {
-            vd_test_report("%s: TRACTION-LIMITED launch: the point mass asks the driven tires "
-                           "for %.2f x their peak force, so the 0-100 km/h comparison with a "
-                           "no-slip point mass does not apply (only 60-100 km/h is asserted)",
-                           valid_vehicle_names[k], pm.max_use);
-        }
+        CHECK_REL(t100, pm.t100, 0.05);
+        if (pm.max_use > 1.0)
+            vd_test_report("%s: traction-limited launch: the engine could ask %.2f x the tires' "
+                           "peak force; the point mass carries at most the peak (at the "
+                           "quasi-static axle load) for %.2f s, the model's tires spin up past "
+                           "the peak instead",
+                           valid_vehicle_names[k], pm.max_use, pm.t_limited);
     }
 }

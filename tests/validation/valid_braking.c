@@ -204,9 +204,10 @@ TEST(valid_braking_locked)
  * the characteristic is flat around the peak: own TMeasy curve at the
  * static front load gives F(0.08)/F_M and F(0.22)/F_M (reported); inside
  * that band the tire delivers >~ 85 % of its peak, outside it the
- * controller is hunting on the unstable side or under-braking. The rear
- * axle is select-low (the more loaded rear wheel runs below the target),
- * which pulls the mean down a little; the max is reported. */
+ * controller is hunting on the unstable side or under-braking. With the
+ * thesis gains (Kp 10, Ki 2) the integral part is slow against a ~2.7 s
+ * stop, so the slip settles with a proportional offset above the target
+ * (more on the lightly loaded rear axle); the max is reported. */
 TEST(valid_braking_abs)
 {
     for (int k = 0; k < VALID_NVEH; k++) {
@@ -253,10 +254,9 @@ TEST(valid_braking_abs)
  * steering held straight (no driver correction at all, harsher than the
  * regulation tests, which allow the driver to counter-steer), a car that
  * yaws less than 30 deg while stopping from 100 km/h is still pointing
- * down the road; the scenario's own criterion is the same. The stop must
- * also be shorter than a locked-wheel stop on the low-mu side alone would
- * need is not asserted (the yaw control gives away stopping power by
- * design); the distance is reported. */
+ * down the road; the scenario's own criterion is the same. The stopping
+ * distance is reported, not asserted (the yaw-moment control gives away
+ * stopping power by design). */
 TEST(valid_braking_split_mu)
 {
     for (int k = 0; k < VALID_NVEH; k++) {

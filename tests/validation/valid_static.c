@@ -200,8 +200,10 @@ TEST(valid_standstill)
  * e = (0, +-2 h_rc/t, 1), so its contact point moves sideways by
  * (2 h_rc/t) zeta; at standstill a tire resists that as a lateral spring cy
  * (a symmetric motion cannot move the chassis sideways). It is real
- * physics of a standing car with roll-centre geometry (worth ~3 % of the
- * frequency here) and is included so the comparison is like for like.
+ * physics of a standing car with roll-centre geometry (+3..6 % on the
+ * frequencies of the shipped cars) and is included so the comparison is
+ * like for like. (A rolling tire answers a sideways contact motion with a
+ * slip force instead, i.e. damping: on the road the ride rate is lower.)
  * Stiffness matrix, per wheel:
  *     K = sum k_i [1, -x_i; -x_i, x_i^2] + [0, 0; 0, K_geo],
  *     K_geo = sum (Fz_i - m_u,i g) dz_i   (dz_i = wheel-centre height minus
@@ -225,7 +227,7 @@ typedef struct modes2 {
     double naive_f[2]; /* springs in series only, ms and Iyy, no corrections */
 } modes2;
 
-static void solve2(const double K[2][2], const double M[2][2], double f[2], double phi[2][2])
+static void solve2(double K[2][2], double M[2][2], double f[2], double phi[2][2])
 {
     double A = M[0][0] * M[1][1] - M[0][1] * M[0][1];
     double B = -(K[0][0] * M[1][1] + K[1][1] * M[0][0] - 2.0 * K[0][1] * M[0][1]);
@@ -382,10 +384,13 @@ TEST(valid_suspension_modes)
             /* node of the mode (no vertical motion) at x = Z/theta from the
              * sprung CG; axles at x_f > 0 and x_r < 0 */
             double xn = lm.phi[md][0] / lm.phi[md][1];
-            vd_test_report("%s mode %d: measured %.4f Hz (%d crossings), linear %.4f Hz "
+            /* the usual names: the node of a bounce mode lies outside the
+             * wheelbase, that of a pitch mode between the axles */
+            const char *name = (xn > g.x[0] || xn < g.x[2]) ? "bounce" : "pitch";
+            vd_test_report("%s mode %d (%s): measured %.4f Hz (%d crossings), linear %.4f Hz "
                            "(%+.2f %%); springs-in-series only %.4f Hz; node at x = %.2f m "
                            "(axles at %.2f / %.2f m)",
-                           valid_vehicle_names[k], md + 1, f, nc, lm.f[md],
+                           valid_vehicle_names[k], md + 1, name, f, nc, lm.f[md],
                            100.0 * (f - lm.f[md]) / lm.f[md], lm.naive_f[md], xn, g.x[0],
                            g.x[2]);
             CHECK(nc >= 8);
@@ -451,6 +456,43 @@ static double own_energy(const vd_model *m)
     return e;
 }
 
+/* Power dissipated by the suspension dampers (bump/rebound rates on the
+ * carrier velocity) and the tire radial dampers (on the rate of change of
+ * the tire deflection: the wheel centre's vertical velocity on the flat
+ * road), from the state, own kinematics [W]. */
+static double damper_power(const vd_model *m)
+{
+    const vd_vehicle_params *p = m->p;
+    const vd_vehicle_state *s = &m->s;
+    valid_geom g;
+    valid_geom_compute(p, &g);
+    double R[3][3];
+    rot_zyx(s->ang[0], s->ang[1], s->ang[2], R);
+    double P = 0.0;
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        int ax = valid_axle(i);
+        const vd_suspension_params *sp = &p->suspension[ax];
+        const vd_wheel_state *w = &s->w[i];
+        double zd = w->zeta_dot;
+        P += (zd > 0.0 ? sp->damper_bump : sp->damper_rebound) * zd * zd;
+        double ed[3], rho[3], wr[3], v[3];
+        carrier_dir(p, i, ed);
+        rho[0] = g.x[i] + w->zeta * ed[0];
+        rho[1] = g.y[i] + w->zeta * ed[1];
+        rho[2] = g.dz[i] + w->zeta * ed[2];
+        cross3(s->rate, rho, wr);
+        for (int c = 0; c < 3; c++)
+            v[c] = s->vel[c] + wr[c] + zd * ed[c];
+        double vz = R[2][0] * v[0] + R[2][1] * v[1] + R[2][2] * v[2];
+        double zc = s->pos[2] + R[2][0] * rho[0] + R[2][1] * rho[1] + R[2][2] * rho[2];
+        double defl = p->tire[ax].radius - zc;
+        double f = p->tire[ax].cz * defl - p->tire[ax].dz * vz;
+        if (defl > 0.0 && f > 0.0)
+            P += p->tire[ax].dz * vz * vz;
+    }
+    return P;
+}
+
 /* valid_energy
  *
  * Physics: with the dampers and tire radial damping off (no_damping) and
@@ -476,7 +518,11 @@ static double own_energy(const vd_model *m)
  * Independent bookkeeping: own_energy() above recomputes E from the state
  * with this file's own geometry; it must agree with vd_model_energy to
  * 1e-3 E_x at every step (they describe the same energy, so any difference
- * means one of them misses or miscounts a term). */
+ * means one of them misses or miscounts a term). And a work balance: the
+ * same release with the dampers on must lose exactly the work the dampers
+ * do, E(0) - E(0.5 s) = integral of the damper power (own kinematics:
+ * c zeta_dot^2 per strut, d_z (d defl/dt)^2 per tire), within 2 % (the
+ * discrete integration of a decaying motion at 1 ms; O(h omega) ~ 1 %). */
 TEST(valid_energy)
 {
     for (int k = 0; k < VALID_NVEH; k++) {
@@ -530,5 +576,23 @@ TEST(valid_energy)
         CHECK(Ex > 0.0);
         CHECK(drift < 0.01);
         CHECK(max_own < 1e-3 * Ex);
+
+        /* work balance with the dampers on: E(0) - E(T) = dissipated work */
+        CHECK(vd_model_init(&m, &p, &road, 0.0, 0.0, 0.0, 0.0, &err) == VD_OK);
+        m.sw.no_tire_forces = 1;
+        perturb(&m, 0.006, 0.1 / VDEG, 0.15 / VDEG, 0);
+        double Ed0 = vd_model_energy(&m), Wd = 0.0;
+        for (int n = 1; n <= N / 10; n++) {
+            if (vd_model_step(&m, &in, dt, &err) != VD_OK) {
+                CHECK_MSG(0, "step failed: %s", err.msg);
+                break;
+            }
+            Wd += dt * damper_power(&m);
+        }
+        double dE = Ed0 - vd_model_energy(&m);
+        vd_test_report("%s: dampers on: energy lost in 0.5 s %.4f J (%.1f %% of E_x), damper work "
+                       "%.4f J (%+.2f %%)",
+                       valid_vehicle_names[k], dE, 100.0 * dE / Ex, Wd, 100.0 * (dE - Wd) / Wd);
+        CHECK_REL(dE, Wd, 0.02);
     }
 }
