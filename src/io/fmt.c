@@ -362,8 +362,8 @@ int vd_fmt_double(char *buf, double v)
 /* Fixed-point with `decimals` places, trailing zeros (and a bare point)
  * dropped: the value is rounded to the signal's documented resolution
  * 10^-decimals, so numerical noise far below it prints as "0" and the text
- * stays short. Rounding: llround(v * 10^d), deterministic for a given
- * double. Where v * 10^d would exceed 2^53, fewer decimals are used (the
+ * stays short. Rounding: v * 10^d, half away from zero (truncating
+ * v * 10^d +- 0.5), deterministic for a given double. Where v * 10^d would exceed 2^53, fewer decimals are used (the
  * double has no more digits); beyond 2^53 itself, vd_fmt_double. */
 int vd_fmt_fixed(char *buf, double v, int decimals)
 {
@@ -378,28 +378,63 @@ int vd_fmt_fixed(char *buf, double v, int decimals)
         sv = v * pow10[--decimals];
     if (!(fabs(sv) < 9007199254740992.0))
         return vd_fmt_double(buf, v);
-    long long q = llround(sv);
-    char tmp[32];
-    int n = 0, neg = q < 0;
+    /* round half away from zero (as llround, without the libm call) */
+    long long q = (long long)(sv >= 0.0 ? sv + 0.5 : sv - 0.5);
+    static const unsigned long long ipow10[] = {1ULL,      10ULL,      100ULL,      1000ULL,
+                                                 10000ULL,  100000ULL,  1000000ULL,  10000000ULL,
+                                                 100000000ULL, 1000000000ULL};
+    int neg = q < 0;
     unsigned long long u = neg ? (unsigned long long)(-q) : (unsigned long long)q;
-    /* digits, least significant first; at least decimals + 1 of them */
-    do {
-        tmp[n++] = (char)('0' + (int)(u % 10));
-        u /= 10;
-    } while (u != 0 || n <= decimals);
-    /* drop trailing zeros of the fraction */
-    int frac = decimals, lo = 0;
-    while (frac > 0 && tmp[lo] == '0') {
-        lo++;
-        frac--;
-    }
+    unsigned long long ip = u / ipow10[decimals], fp = u % ipow10[decimals];
+    int nd = decimals;
+    if (fp == 0)
+        nd = 0;
+    else
+        while (fp % 10 == 0) { /* trailing zeros of the fraction */
+            fp /= 10;
+            nd--;
+        }
     char *p = buf;
-    if (neg && !(n - lo == 1 && tmp[lo] == '0' && frac == 0))
-        *p++ = '-';
-    for (int i = n - 1; i >= lo; i--) {
-        if (i == lo + frac - 1 && frac > 0)
-            *p++ = '.';
-        *p++ = tmp[i];
+    if (neg && (ip != 0 || nd != 0))
+        *p++ = '-'; /* no "-0" */
+    /* integer digits, written backwards from their end */
+    int ni = 1;
+    for (unsigned long long x = ip; x >= 10; x /= 10)
+        ni++;
+    char *e = p + ni;
+    for (char *w = e; ip >= 100;) {
+        unsigned d = (unsigned)(ip % 100);
+        ip /= 100;
+        *--w = digit_pairs[2 * d + 1];
+        *--w = digit_pairs[2 * d];
+        if (ip < 100) {
+            if (ip >= 10) {
+                *--w = digit_pairs[2 * ip + 1];
+                *--w = digit_pairs[2 * ip];
+            } else {
+                *--w = (char)('0' + (int)ip);
+            }
+            ip = 0;
+            break;
+        }
+    }
+    if (ni <= 2 && ip < 100) {
+        if (ni == 2) {
+            p[0] = digit_pairs[2 * ip];
+            p[1] = digit_pairs[2 * ip + 1];
+        } else {
+            p[0] = (char)('0' + (int)ip);
+        }
+    }
+    p = e;
+    if (nd > 0) {
+        *p++ = '.';
+        char *w = p + nd;
+        for (int i = 0; i < nd; i++) {
+            *--w = (char)('0' + (int)(fp % 10));
+            fp /= 10;
+        }
+        p += nd;
     }
     return (int)(p - buf);
 }

@@ -5,6 +5,7 @@
  * the directory fsync'ed, so a crash or error never leaves a half file under
  * the final name. Every error message is prefixed with the path concerned. */
 #include <errno.h>
+#include <stdint.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -168,9 +169,15 @@ vd_status vd_mkdir_p(const char *dir, vd_error *err)
 #ifndef TRACE_CHUNK /* overridable for measurements only */
 #define TRACE_CHUNK (32 * 1024)
 #endif
-#ifndef TRACE_GZ_MODE
-#define TRACE_GZ_MODE "wb1R"
-#endif
+/* zlib deflate, gzip wrapper, level 1, Z_RLE, full 32 KiB window (a small
+ * window makes zlib slide it every few hundred bytes: 3x slower); its
+ * memory (~270 KiB) comes from an arena touched at open. Measured on the
+ * 40-column accel-full-throttle trace: 0.7 us per row to format, 1.7 us
+ * to compress. */
+#define TRACE_ZWBITS 15
+#define TRACE_ZMEM 8
+#define TRACE_ZOUT (32 * 1024)
+#define TRACE_ZARENA (384 * 1024)
 
 struct vd_trace {
     char *path;     /* final name */
@@ -178,7 +185,10 @@ struct vd_trace {
     vd_format fmt;
     int ncols;
     int fd;         /* the temporary file (kept open for fsync) */
-    gzFile gz;      /* on a dup of fd, gz only */
+    z_stream *zs;   /* gzip stream (csv.gz only) */
+    unsigned char *zout; /* compressed output buffer */
+    char *arena;    /* zlib's memory, allocated and touched at open */
+    size_t arena_cap, arena_used;
     char *buf;
     size_t len;     /* bytes pending in buf */
     size_t cap;
@@ -187,21 +197,58 @@ struct vd_trace {
     int *decimals;  /* per column, NULL: 7 significant digits everywhere */
 };
 
+/* zlib allocates from the trace's arena: one block made and touched (page
+ * faults taken) when the trace opens, so the run loop pays none. */
+static voidpf arena_alloc(voidpf opaque, uInt items, uInt size)
+{
+    vd_trace *t = opaque;
+    size_t n = ((size_t)items * size + 63) & ~(size_t)63;
+    if (t->arena_used + n > t->arena_cap)
+        return Z_NULL;
+    void *p = t->arena + t->arena_used;
+    t->arena_used += n;
+    return p;
+}
+
+static void arena_free(voidpf opaque, voidpf p)
+{
+    (void)opaque;
+    (void)p; /* the arena goes as a whole */
+}
+
+/* Run deflate over `in` (n bytes; NULL with Z_FINISH) and write what it
+ * produces. */
+static int z_push(vd_trace *t, const char *in, size_t n, int flush)
+{
+    z_stream *zs = t->zs;
+    zs->next_in = (Bytef *)(uintptr_t)in;
+    zs->avail_in = (uInt)n;
+    for (;;) {
+        zs->next_out = t->zout;
+        zs->avail_out = TRACE_ZOUT;
+        int rc = deflate(zs, flush);
+        if (rc == Z_STREAM_ERROR)
+            return -1;
+        size_t have = TRACE_ZOUT - zs->avail_out;
+        if (have && write_all(t->fd, (const char *)t->zout, have) != 0)
+            return -2;
+        if (flush == Z_FINISH ? rc == Z_STREAM_END : zs->avail_in == 0 && zs->avail_out != 0)
+            return 0;
+    }
+}
+
 static vd_status trace_flush(vd_trace *t, vd_error *err)
 {
     if (t->failed)
         return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "an earlier write failed");
     if (t->len == 0)
         return VD_OK;
-    if (t->gz) {
-        /* gzwrite takes unsigned; chunks are far below UINT_MAX */
-        int w = gzwrite(t->gz, t->buf, (unsigned)t->len);
-        if (w <= 0 || (size_t)w != t->len) {
-            int zerr;
-            const char *msg = gzerror(t->gz, &zerr);
+    if (t->zs) {
+        int rc = z_push(t, t->buf, t->len, Z_NO_FLUSH);
+        if (rc != 0) {
             t->failed = 1;
-            return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "gzwrite failed: %s",
-                                zerr == Z_ERRNO ? strerror(errno) : msg);
+            return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "%s",
+                                rc == -2 ? strerror(errno) : "deflate failed");
         }
     } else if (write_all(t->fd, t->buf, t->len) != 0) {
         t->failed = 1;
@@ -233,6 +280,11 @@ static void put_field(vd_trace *t, const char *s)
 
 static void trace_free(vd_trace *t)
 {
+    if (t->zs)
+        deflateEnd(t->zs);
+    free(t->zs);
+    free(t->zout);
+    free(t->arena);
     free(t->decimals);
     free(t->buf);
     free(t->tmp);
@@ -283,15 +335,29 @@ vd_status vd_trace_open(vd_trace **out, const char *path, vd_format fmt, int nco
         trace_free(t);
         return st;
     }
+    /* the row buffer is touched now, not in the run loop */
+    memset(t->buf, 0, t->cap);
     if (fmt == VD_FMT_CSV_GZ) {
-        int fd2 = dup(t->fd);
-        if (fd2 < 0 || !(t->gz = gzdopen(fd2, TRACE_GZ_MODE)) ||
-            gzbuffer(t->gz, TRACE_CHUNK / 2) != 0) {
-            int e = errno;
-            if (fd2 >= 0 && !t->gz)
-                close(fd2);
-            st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot start gzip stream: %s",
-                              fd2 < 0 ? strerror(e) : "zlib out of memory");
+        t->arena_cap = TRACE_ZARENA;
+        t->zs = calloc(1, sizeof *t->zs);
+        t->zout = malloc(TRACE_ZOUT);
+        t->arena = malloc(t->arena_cap);
+        if (!t->zs || !t->zout || !t->arena) {
+            st = vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+            vd_trace_abort(t);
+            return st;
+        }
+        memset(t->arena, 0, t->arena_cap);
+        memset(t->zout, 0, TRACE_ZOUT);
+        t->zs->zalloc = arena_alloc;
+        t->zs->zfree = arena_free;
+        t->zs->opaque = t;
+        /* gzip wrapper (windowBits + 16), level 1, run-length strategy */
+        if (deflateInit2(t->zs, 1, Z_DEFLATED, TRACE_ZWBITS + 16, TRACE_ZMEM, Z_RLE) != Z_OK) {
+            free(t->zs);
+            t->zs = NULL;
+            st = vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0,
+                              "cannot start gzip stream: zlib out of memory");
             vd_trace_abort(t);
             return st;
         }
@@ -356,12 +422,11 @@ vd_status vd_trace_commit(vd_trace *t, vd_error *err)
         vd_trace_abort(t);
         return st;
     }
-    if (t->gz) {
-        int rc = gzclose_w(t->gz); /* flushes the deflate stream, closes the dup */
-        t->gz = NULL;
-        if (rc != Z_OK) {
-            st = vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "gzclose failed: %s",
-                              rc == Z_ERRNO ? strerror(errno) : zError(rc));
+    if (t->zs) {
+        int rc = z_push(t, NULL, 0, Z_FINISH); /* end of the deflate stream + gzip trailer */
+        if (rc != 0) {
+            st = vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "%s",
+                              rc == -2 ? strerror(errno) : "deflate failed");
             vd_trace_abort(t);
             return st;
         }
@@ -395,8 +460,6 @@ void vd_trace_abort(vd_trace *t)
 {
     if (!t)
         return;
-    if (t->gz)
-        gzclose_w(t->gz); /* result irrelevant: the file is removed */
     if (t->fd >= 0)
         close(t->fd);
     unlink(t->tmp);

@@ -96,18 +96,18 @@ setup() {
     [ ! -e out ]
 }
 
-@test "signals: a table with a header and name, unit, description per row" {
+@test "signals: a table with a header and name, unit, resolution, description per row" {
     run --separate-stderr "$VDTEST" signals
     [ "$status" -eq 0 ]
-    [[ "${lines[0]}" =~ ^NAME\ +UNIT\ +DEFAULT\ +DESCRIPTION$ ]]
+    [[ "${lines[0]}" =~ ^NAME\ +UNIT\ +DEFAULT\ +RESOLUTION\ +DESCRIPTION$ ]]
     [ "${#lines[@]}" -gt 20 ]
     # the thesis-style names the design asks for
     for sig in timer vx vy ax ay yaw_vel stw_angle gear Fz_FL Fx_RR; do
         printf '%s\n' "${lines[@]}" | grep -q "^$sig "
     done
-    # every row: name, unit, yes/-, a description
+    # every row: name, unit, yes/-, a resolution (1 or 1e-N), a description
     for ((i = 1; i < ${#lines[@]}; i++)); do
-        echo "${lines[$i]}" | awk 'NF < 4 || ($3 != "yes" && $3 != "-") { exit 1 }'
+        echo "${lines[$i]}" | awk 'NF < 5 || ($3 != "yes" && $3 != "-") || $4 !~ /^1(e-[0-9])?$/ { exit 1 }'
     done
     # the default set is a proper, non-empty subset
     ndef=$(printf '%s\n' "${lines[@]}" | awk 'NR > 1 && $3 == "yes"' | wc -l)
