@@ -58,7 +58,7 @@ typedef struct vd_wheel_out {
     double mz;            /* aligning torque [N m] */
     double slip;          /* longitudinal slip sx (+ drive, - brake) [-] */
     double vx, vy;        /* contact-point velocity in the contact frame [m/s] */
-    double steer;         /* road-wheel angle [rad] */
+    double steer_tan;     /* tangent of the road-wheel angle (vd_wheel_steer gives it) [-] */
     double brake_torque;  /* applied [N m] */
     double drive_torque;  /* [N m] */
     double contact[3];    /* contact point, inertial [m] */
@@ -130,7 +130,11 @@ typedef struct vd_model {
      * the angles in rot_ang; recomputed when s.ang differs */
     double rot_ang[3], rot[3][3], rot_trig[4];
     int rot_valid;
+    int curve_hint[4]; /* last segments of the powertrain curves (lookup cache) */
 } vd_model;
+
+/* Road-wheel angle [rad] (kept as its tangent in the step: no trig there). */
+double vd_wheel_steer(const vd_wheel_out *w);
 
 /* Slip angle from the contact velocities (ISO 8855 sign: positive when the
  * contact point moves to the left of the wheel heading) [rad]. */

@@ -32,6 +32,9 @@ typedef struct vd_curve {
 double vd_curve_eval(const vd_curve *c, double x);
 /* Value and slope dy/dx of the segment x lies on (0 outside the table). */
 double vd_curve_eval_d(const vd_curve *c, double x, double *dydx);
+/* The same, starting the search at *hint (the segment found last time,
+ * updated): O(1) when x moves little from call to call. */
+double vd_curve_eval_h(const vd_curve *c, double x, double *dydx, int *hint);
 
 /* ---- tire (TMeasy) ------------------------------------------------------ */
 /* Each characteristic value is given at nominal load fz_nom ("_1") and at

@@ -91,8 +91,8 @@ static void fill_row(const vd_model *m, const vd_vehicle_inputs *in, double *row
     row[k++] = o->sideslip;
     row[k++] = in->stw_angle;
     row[k++] = o->stw_torque;
-    row[k++] = o->w[0].steer;
-    row[k++] = o->w[1].steer;
+    row[k++] = vd_wheel_steer(&o->w[0]);
+    row[k++] = vd_wheel_steer(&o->w[1]);
     row[k++] = in->throttle;
     row[k++] = in->brake_pedal;
     row[k++] = o->engine_torque;

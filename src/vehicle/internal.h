@@ -43,7 +43,8 @@ typedef struct vd_drive {
 
 /* Torques at the current state; wheel speeds give the turbine speed. */
 void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g,
-                        const vd_vehicle_state *s, double throttle, int neutral, vd_drive *d);
+                        const vd_vehicle_state *s, double throttle, int neutral, vd_drive *d,
+                        int hint[4]);
 /* Engine speed update (semi-implicit) and gear shifting. */
 void vd_powertrain_advance(const vd_powertrain_params *p, const vd_model_geom *g,
                            vd_vehicle_state *s, const vd_drive *d, double throttle, double h);
@@ -53,11 +54,11 @@ void vd_converter_capacity(const vd_converter_params *c, vd_curve *cap);
 int vd_powertrain_initial_gear(const vd_powertrain_params *p, double wheel_speed);
 
 /* ---- steering ---------------------------------------------------------------- */
-/* Advance the rack; returns the mean road-wheel angle; fills the two front
- * road-wheel angles (Ackermann). kingpin_moment: sum over the front wheels
+/* Advance the rack; returns the mean road-wheel angle; fills the tangents
+ * of the two front road-wheel angles (Ackermann). kingpin_moment: sum over the front wheels
  * of the moments about the steering axes from the last step [N m]. */
 double vd_steering_step(const vd_vehicle_params *p, vd_vehicle_state *s, double stw_angle,
-                        double kingpin_moment, double h, double *delta_left, double *delta_right);
+                        double kingpin_moment, double h, double *tan_left, double *tan_right);
 
 /* ---- brakes / ABS -------------------------------------------------------------- */
 /* Update wheel pressures (lag, ABS modulation). slip: practical braking

@@ -389,9 +389,9 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
             vc[k] = vb[k] + wdc[k];
         /* wheel heading projected onto the road plane */
         double hb[3] = {1.0, 0.0, 0.0};
-        if (steer[i] != 0.0) {
-            hb[0] = cos(steer[i]);
-            hb[1] = sin(steer[i]);
+        if (steer[i] != 0.0) { /* from the tangent: cos = 1/sqrt(1 + tan^2) (|angle| < 90 deg) */
+            hb[0] = 1.0 / sqrt(1.0 + steer[i] * steer[i]);
+            hb[1] = steer[i] * hb[0];
         }
         double hn = dot(hb, n);
         for (int k = 0; k < 3; k++)
@@ -404,7 +404,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         vyc[i] = dot(vc, ey[i]);
         for (int k = 0; k < 3; k++)
             out->w[i].contact[k] = pw[k] - dist * nw[k];
-        out->w[i].steer = steer[i];
+        out->w[i].steer_tan = steer[i];
         out->w[i].mu = mu[i];
         out->w[i].vx = vxc[i];
         out->w[i].vy = vyc[i];
@@ -418,7 +418,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
 
     /* ---- powertrain ------------------------------------------------------------ */
     vd_drive dr;
-    vd_powertrain_eval(&p->powertrain, g, s, in->throttle, in->neutral, &dr);
+    vd_powertrain_eval(&p->powertrain, g, s, in->throttle, in->neutral, &dr, m->curve_hint);
     out->engine_torque = dr.engine_torque;
     out->turbine_speed = dr.turbine_speed;
     double kd_common = dr.ratio * dr.ratio * p->powertrain.gearbox.efficiency * dr.dturb_dwt;
@@ -756,4 +756,9 @@ double vd_wheel_alpha(const vd_wheel_out *w)
 {
     double vx = fabs(w->vx) > 0.1 ? fabs(w->vx) : 0.1;
     return atan2(w->vy, vx);
+}
+
+double vd_wheel_steer(const vd_wheel_out *w)
+{
+    return atan(w->steer_tan);
 }

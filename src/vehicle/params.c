@@ -49,6 +49,28 @@ double vd_curve_eval_d(const vd_curve *c, double x, double *dydx)
     return c->y[lo] + s * (x - c->x[lo]);
 }
 
+double vd_curve_eval_h(const vd_curve *c, double x, double *dydx, int *hint)
+{
+    *dydx = 0.0;
+    if (c->n <= 0)
+        return 0.0;
+    if (x <= c->x[0])
+        return c->y[0];
+    if (x >= c->x[c->n - 1])
+        return c->y[c->n - 1];
+    int lo = *hint;
+    if (lo < 0 || lo > c->n - 2)
+        lo = 0;
+    while (lo > 0 && x < c->x[lo])
+        lo--;
+    while (lo < c->n - 2 && x >= c->x[lo + 1])
+        lo++;
+    *hint = lo;
+    double s = (c->y[lo + 1] - c->y[lo]) / (c->x[lo + 1] - c->x[lo]);
+    *dydx = s;
+    return c->y[lo] + s * (x - c->x[lo]);
+}
+
 static void set_curve(vd_curve *c, int n, const double *x, const double *y, double xs, double ys)
 {
     c->n = n;

@@ -26,13 +26,13 @@ static double turbine_speed(const vd_model_geom *g, const vd_vehicle_state *s, d
  * coupling point (a kink 80x steeper than the rest, which the 1 ms step
  * cannot resolve). */
 static void converter(const vd_curve *cap, const vd_converter_params *c, double wp, double wt,
-                      double *tp, double *tt, double *dtp_dwp, double *dtt_dwt)
+                      double *tp, double *tt, double *dtp_dwp, double *dtt_dwt, int *hint)
 {
     double dc, dtr;
     if (wp >= wt && wp > 1e-6) {
         double sr = wt > 0.0 ? wt / wp : 0.0;
-        double k2 = vd_curve_eval_d(cap, sr, &dc);
-        double tr = vd_curve_eval_d(&c->torque_ratio, sr, &dtr);
+        double k2 = vd_curve_eval_h(cap, sr, &dc, &hint[0]);
+        double tr = vd_curve_eval_h(&c->torque_ratio, sr, &dtr, &hint[1]);
         if (wt <= 0.0)
             dc = dtr = 0.0;
         *tp = k2 * wp * wp;
@@ -45,7 +45,7 @@ static void converter(const vd_curve *cap, const vd_converter_params *c, double 
     } else if (wt > 1e-6) {
         /* overrun: the turbine drives the pump, no multiplication */
         double sr = wp > 0.0 ? wp / wt : 0.0;
-        double k2 = vd_curve_eval_d(cap, sr, &dc);
+        double k2 = vd_curve_eval_h(cap, sr, &dc, &hint[0]);
         if (wp <= 0.0)
             dc = 0.0;
         *tp = -k2 * wt * wt;
@@ -68,10 +68,11 @@ void vd_converter_capacity(const vd_converter_params *c, vd_curve *cap)
     }
 }
 
-static double engine_torque(const vd_engine_params *e, double we, double throttle)
+static double engine_torque(const vd_engine_params *e, double we, double throttle, int *hint)
 {
-    double full = vd_curve_eval(&e->full_load, we);
-    double drag = vd_curve_eval(&e->drag, we);
+    double d;
+    double full = vd_curve_eval_h(&e->full_load, we, &d, &hint[2]);
+    double drag = vd_curve_eval_h(&e->drag, we, &d, &hint[3]);
     double t = throttle * full + (1.0 - throttle) * drag;
     if (we < e->idle_speed) {
         double gov = IDLE_GAIN * (e->idle_speed - we);
@@ -86,7 +87,8 @@ static double engine_torque(const vd_engine_params *e, double we, double throttl
 }
 
 void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g,
-                        const vd_vehicle_state *s, double throttle, int neutral, vd_drive *d)
+                        const vd_vehicle_state *s, double throttle, int neutral, vd_drive *d,
+                        int hint[4])
 {
     const vd_gearbox_params *gb = &p->gearbox;
     double ratio = s->gear > 0 && !neutral ? gb->ratios[s->gear - 1] * gb->final_drive : 0.0;
@@ -95,7 +97,7 @@ void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g,
     double tp, tt;
     d->ratio = ratio;
     d->turbine_speed = wt;
-    d->engine_torque = engine_torque(&p->engine, we, throttle);
+    d->engine_torque = engine_torque(&p->engine, we, throttle, hint);
     if (ratio == 0.0) {
         /* neutral: the converter spins the free turbine; no load */
         d->pump_torque = 0.0;
@@ -105,7 +107,8 @@ void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g,
         d->shaft_torque = 0.0;
         return;
     }
-    converter(&g->conv_cap, &p->converter, we, wt, &tp, &tt, &d->dpump_dwe, &d->dturb_dwt);
+    converter(&g->conv_cap, &p->converter, we, wt, &tp, &tt, &d->dpump_dwe, &d->dturb_dwt,
+              hint);
     d->pump_torque = tp;
     d->turbine_torque = tt;
     d->shaft_torque = tt * ratio * gb->efficiency;

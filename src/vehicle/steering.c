@@ -5,7 +5,7 @@
 #include "internal.h"
 
 double vd_steering_step(const vd_vehicle_params *p, vd_vehicle_state *s, double stw_angle,
-                        double kingpin_moment, double h, double *delta_left, double *delta_right)
+                        double kingpin_moment, double h, double *tan_left, double *tan_right)
 {
     const vd_steering_params *st = &p->steering;
     /* The kingpin moments (aligning) wind up the column: at the steering
@@ -21,12 +21,13 @@ double vd_steering_step(const vd_vehicle_params *p, vd_vehicle_state *s, double 
     s->rack_angle += a * (target - s->rack_angle);
     double d = s->rack_angle;
     if (d == 0.0) {
-        *delta_left = *delta_right = 0.0;
+        *tan_left = *tan_right = 0.0;
         return 0.0;
     }
-    /* Ackermann: k = ackermann * track / (2 wheelbase) */
+    /* Ackermann, in tangents: tan d_l = T / (1 - k T), tan d_r = T / (1 + k T),
+     * k = ackermann * track / (2 wheelbase), T = tan of the mean angle */
     double T = tan(d), k = st->ackermann * p->track_front / (2.0 * p->wheelbase);
-    *delta_left = atan(T / (1.0 - k * T));
-    *delta_right = atan(T / (1.0 + k * T));
+    *tan_left = T / (1.0 - k * T);
+    *tan_right = T / (1.0 + k * T);
     return d;
 }

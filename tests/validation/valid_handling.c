@@ -137,7 +137,7 @@ static int steady_point(const vd_vehicle_params *p, double v, double stw, st_poi
         if (n > N - Na) {
             pt->u += m.s.vel[0] / Na;
             pt->r += m.s.rate[2] / Na;
-            pt->delta += 0.5 * (m.out.w[VD_FL].steer + m.out.w[VD_FR].steer) / Na;
+            pt->delta += 0.5 * (vd_wheel_steer(&m.out.w[VD_FL]) + vd_wheel_steer(&m.out.w[VD_FR])) / Na;
         }
     }
     pt->ay = pt->u * pt->r;
