@@ -15,7 +15,7 @@ simulation:
   output_rate: 100 Hz
   format: csv.gz
 criteria:
-  # A 125 kW, 1.6 t automatic sedan: 0-100 km/h in 8.5-10 s (S40 2.4i
-  # automatic: 9.1 s factory figure); the thesis's own model took 12.97 s.
+  # A 125 kW, 1.6 t automatic sedan: 0-100 km/h in 8.5-10 s in road tests
+  # of the class; the thesis's own model took 12.97 s.
   t_0_100_kmh_s: {min: 7.0, max: 13.0}
   t_402_m_s: {max: 19.0}

@@ -277,6 +277,15 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
     if (s->engine_speed < p->powertrain.engine.idle_speed)
         s->engine_speed = p->powertrain.engine.idle_speed;
     s->shift_timer = gb->shift_time;
+    /* outputs of the initial state (the first trace row is written before
+     * the first step): static wheel loads, speed, rolling wheels */
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        m->out.w[i].fz = g->fz_static[i];
+        m->out.w[i].vx = v0;
+        m->out.w[i].mu = 1.0;
+    }
+    m->out.speed = v0;
+    m->out.total_fz = p->mass * G_ACC;
     return VD_OK;
 }
 
