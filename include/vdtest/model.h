@@ -146,6 +146,13 @@ double vd_wheel_alpha(const vd_wheel_out *w);
 vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *road,
                         double x0, double y0, double yaw0, double v0, vd_error *err);
 
+/* Before a run: the explicit (symplectic Euler) part of the step is stable
+ * and accurate only while dt * omega stays below ~1 for its stiffest mode,
+ * the wheel hop (carrier on tire + spring + bump stop). Returns
+ * VD_ERR_DIVERGED with a message naming the axle, the mode's frequency and
+ * the largest usable dt when dt is too large for the parameters. */
+vd_status vd_model_check_step(const vd_model *m, double dt, vd_error *err);
+
 /* Advance by dt. Returns VD_ERR_DIVERGED with err naming the stage and
  * state when a value becomes non-finite or absurd. */
 vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double dt, vd_error *err);

@@ -149,6 +149,10 @@ vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_r
     st = vd_model_init(m, veh, &road, 0.0, 0.0, 0.0, sc->maneuver.initial_speed, err);
     if (st != VD_OK)
         goto cleanup;
+    if ((st = vd_model_check_step(m, dt, err)) != VD_OK) {
+        snprintf(res->fail_state, sizeof res->fail_state, "%s", err ? err->msg : "");
+        goto cleanup;
+    }
     vd_man_init(sc, m, ms);
     /* the trace's columns: the scenario's list, else the default set */
     int cols[NSIG], ncol = 0;

@@ -289,6 +289,28 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
     return VD_OK;
 }
 
+vd_status vd_model_check_step(const vd_model *m, double dt, vd_error *err)
+{
+    const vd_vehicle_params *p = m->p;
+    for (int a = 0; a < 2; a++) {
+        const vd_suspension_params *sp = &p->suspension[a];
+        /* highest vertical stiffness a carrier meets: tire + spring + stop
+         * (+ its share of the anti-roll bar) */
+        double t = a ? p->track_rear : p->track_front;
+        double k = p->tire[a].cz + sp->spring_rate + sp->bump_stop_rate +
+                   2.0 * sp->anti_roll_bar / (t * t);
+        double w = sqrt(k / sp->unsprung_mass);
+        if (dt * w > 1.0)
+            return vd_error_set(err, VD_ERR_DIVERGED, NULL, 0, 0,
+                                "t=0 s: suspension: the %s wheel-hop mode (%.0f Hz, tire + spring + "
+                                "bump stop on %.4g kg) is unstable at dt = %.4g ms (dt*omega = "
+                                "%.2f > 1); it needs dt <= %.3g ms",
+                                a ? "rear" : "front", w / (2.0 * 3.14159265358979323846),
+                                sp->unsprung_mass, dt * 1e3, dt * w, 1e3 / w);
+    }
+    return VD_OK;
+}
+
 void vd_model_cg(const vd_model *m, double out[3])
 {
     /* total CG = sprung CG + the rest offset + the carriers' travel share */

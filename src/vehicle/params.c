@@ -9,22 +9,8 @@
 
 double vd_curve_eval(const vd_curve *c, double x)
 {
-    if (c->n <= 0)
-        return 0.0;
-    if (x <= c->x[0])
-        return c->y[0];
-    if (x >= c->x[c->n - 1])
-        return c->y[c->n - 1];
-    int lo = 0, hi = c->n - 1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (c->x[mid] <= x)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    double u = (x - c->x[lo]) / (c->x[hi] - c->x[lo]);
-    return c->y[lo] + u * (c->y[hi] - c->y[lo]);
+    double d;
+    return vd_curve_eval_d(c, x, &d);
 }
 
 double vd_curve_eval_d(const vd_curve *c, double x, double *dydx)
