@@ -49,7 +49,14 @@ void vd_fmt_short(char *buf, size_t n, double v)
         return;
     }
     double a = fabs(v);
-    if (a > 0 && a < 1e-3) {
+    /* round-off of a quantity that is zero by symmetry (e.g. the yaw of a
+     * symmetric car braking straight, ~1e-15 deg): 0 on the human line;
+     * summary.json keeps the exact value */
+    if (a < 1e-9) {
+        snprintf(buf, n, "0");
+        return;
+    }
+    if (a < 1e-3) {
         snprintf(buf, n, "%.3g", v);
         return;
     }
