@@ -131,6 +131,7 @@ typedef struct vd_model {
     double rot_ang[3], rot[3][3], rot_trig[4];
     int rot_valid;
     int curve_hint[4]; /* last segments of the powertrain curves (lookup cache) */
+    int road_hint[VD_NWHEEL]; /* road segment each wheel was last on */
 } vd_model;
 
 /* Road-wheel angle [rad] (kept as its tangent in the step: no trig there). */

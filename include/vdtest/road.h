@@ -1,19 +1,66 @@
-/* vdtest — the road: surface height, normal and friction at a point.
- * This issue's road is a flat plane (Z = 0) along X with friction zones;
- * the centre line with clothoids comes with the road issue behind the same
- * query. */
+/* vdtest — the road (VEDYNA-style): a centre line whose curvature is
+ * piecewise linear in arc length (lines, arcs, clothoids), the track
+ * system (station s, offset r, as OpenDRIVE's s/t), a transverse profile
+ * (grade, crossfall, bumps and dips) and friction zones by station and side.
+ * Each tire contact asks the road for height, normal and friction. */
 #ifndef VDTEST_ROAD_H
 #define VDTEST_ROAD_H
 
 #include "vdtest/scenario.h"
 
+#define VD_ROAD_MAX_KNOTS 512 /* exact poses inside clothoids, for all segments together */
+
+/* Derived data of one segment, precomputed by vd_road_init (road.c) and
+ * read-only afterwards; [n] holds the end pose's cos/sin. */
+typedef struct vd_road_seg {
+    int kind;          /* evaluation: 0 line, 1 arc (closed form), 2 clothoid (series from knots) */
+    int knot0, nknot;  /* clothoid: knots knot0 .. knot0 + nknot - 1 (start .. end), dstep apart */
+    double dstep;      /* [m] */
+    double c, sn;      /* cos, sin of the start heading h0 */
+    double k0, dk;     /* curvature at the start [1/m] and its rate along s [1/m^2] */
+    double cx, cy;     /* arc: centre of curvature [m] */
+    double bx, by, br; /* a circle containing the segment [m] */
+    double selfok;     /* a foot on this segment nearer than this is its nearest point [m] */
+    double clear;      /* ... and the nearest point of the whole centre line [m] */
+} vd_road_seg;
+
+typedef struct vd_road_knot {
+    double x, y, h, c, sn; /* position [m], heading [rad], its cos and sin */
+} vd_road_knot;
+
 typedef struct vd_road {
     const vd_road_params *p;
+    int n;                         /* segments */
+    double s0[VD_MAX_SEGMENTS + 1]; /* station at each segment start (s0[n] = total length) */
+    double x0[VD_MAX_SEGMENTS + 1]; /* pose at each segment start */
+    double y0[VD_MAX_SEGMENTS + 1];
+    double h0[VD_MAX_SEGMENTS + 1]; /* heading [rad] */
+    /* derived at init (see road.c) */
+    vd_road_seg seg[VD_MAX_SEGMENTS + 1];
+    double clear_before, clear_after; /* clear of the straight continuations [m] */
+    int flat;                         /* no grade, crossfall or bumps: z = 0, normal +Z */
+    int nknots;
+    vd_road_knot knot[VD_ROAD_MAX_KNOTS];
 } vd_road;
 
+/* Precompute the segment start poses (exact: Fresnel-type integrals by
+ * quadrature to well below a millimetre). */
 void vd_road_init(vd_road *r, const vd_road_params *p);
 
-/* Height of the surface [m], unit normal (inertial) and friction at (x, y). */
-void vd_road_query(const vd_road *r, double x, double y, double *h, double n[3], double *mu);
+/* Track system -> inertial: the point at station s, offset off (+ left),
+ * the centre line's heading and curvature at s. Before s = 0 and after the
+ * end the line continues straight. */
+void vd_road_point(const vd_road *r, double s, double off, double *x, double *y, double *heading,
+                   double *kappa);
+
+/* Inertial -> track system: station and offset of (x, y) (the nearest
+ * centre-line point; hint: segment index of the last answer, updated, so a
+ * moving point costs O(1)). */
+void vd_road_project(const vd_road *r, double x, double y, int *hint, double *s, double *off);
+
+/* Surface at (x, y): height [m], unit normal (inertial), friction, and the
+ * track coordinates found on the way. hint as for vd_road_project. */
+void vd_road_query(const vd_road *r, double x, double y, int *hint, double *h, double n[3],
+                   double *mu, double *s, double *off);
 
 #endif

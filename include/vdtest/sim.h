@@ -20,6 +20,8 @@ typedef struct vd_result {
     char reason[256]; /* "" on pass; e.g. "stopping_distance_m 45.2 > max 42" */
     int n_kpis;
     vd_kpi kpis[VD_MAX_KPIS];
+    int n_hit_cones;
+    int hit_cones[128]; /* indices of the cones hit (closed-loop courses) */
     double sim_time_s;
     double cpu_time_s;
     long long steps;

@@ -1094,6 +1094,64 @@ static void bind_criteria(cfg_binder *b, const cfg_key *k, cfg_node *n, void *ba
     sc->n_criteria = count;
 }
 
+/* maneuver.cones_count: a whole number of slalom cones, 2..VD_MAX_CONES */
+static void bind_cones_count(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                             const char *path)
+{
+    (void)k;
+    vd_maneuver_params *mp = base;
+    const cfg_range r = {2, VD_MAX_CONES, 1, 1, 0, 0};
+    double v;
+    if (get_number(b, n, VD_DIM_NONE, &r, path, path, 1, &v) != 0)
+        return;
+    if (v != floor(v)) {
+        cfg_bind_error(b, n, "%s: must be a whole number (got %g)", path, v);
+        return;
+    }
+    mp->n_slalom_cones = (int)v;
+}
+
+typedef struct cone_in {
+    double s, r;
+} cone_in;
+static const cfg_key cone_keys[] = {
+    {.name = "s", .kind = K_NUM, .dim = VD_DIM_LENGTH, .off = offsetof(cone_in, s), .required = 1,
+     .range = {-1e6, 1e6, 1, 1, 0, 0}},
+    {.name = "r", .kind = K_NUM, .dim = VD_DIM_LENGTH, .off = offsetof(cone_in, r), .required = 1,
+     .range = {-100, 100, 1, 1, 0, 0}},
+};
+static const cfg_table t_cone = TABLE(cone_keys);
+
+/* maneuver.cones: [{s: station, r: offset}, ...] replacing the generated ones */
+static void bind_cones(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                       const char *path)
+{
+    (void)k;
+    vd_maneuver_params *mp = base;
+    if (expect_seq(b, n, path, "of cones {s, r}") != 0)
+        return;
+    if (n->n > VD_MAX_CONES) {
+        cfg_bind_error(b, n, "%s: too many cones (%d; at most %d)", path, n->n, VD_MAX_CONES);
+        return;
+    }
+    int cnt = 0;
+    for (int i = 0; i < n->n; i++) {
+        cfg_node *cn = n->e[i].val;
+        cn->bound = 1;
+        char cp[300];
+        snprintf(cp, sizeof cp, "%s[%d]", path, i);
+        cone_in in = {0, 0};
+        int before = b->errors;
+        bind_map(b, &t_cone, cn, &in, cp, cp);
+        if (b->errors != before)
+            continue;
+        mp->cones[cnt].s = in.s;
+        mp->cones[cnt].r = in.r;
+        cnt++;
+    }
+    mp->n_cones = cnt;
+}
+
 /* ---- scenario tables ------------------------------------------------------------ */
 typedef vd_maneuver_params MP;
 static const cfg_key maneuver_keys[] = {
@@ -1120,8 +1178,62 @@ static const cfg_key maneuver_keys[] = {
     CURVE(MP, steering, VD_DIM_TIME, TIME_T, VD_DIM_ANGLE, SW_ANGLE, 1),
     CURVE(MP, throttle_table, VD_DIM_TIME, TIME_T, VD_DIM_NONE, FRACTION, 1),
     CURVE(MP, brake_table, VD_DIM_TIME, TIME_T, VD_DIM_NONE, FRACTION, 1),
+    NUM(MP, start_station, VD_DIM_LENGTH, R_CC(-1e6, 1e6)),
+    NUM(MP, cone_spacing, VD_DIM_LENGTH, R_OC(1, 1000)),
+    {.name = "cones_count", .kind = K_CUSTOM, .fn = bind_cones_count},
+    NUM(MP, amplitude, VD_DIM_LENGTH, R_CC(-20, 20)),
+    NUM(MP, lane_offset, VD_DIM_LENGTH, R_CC(-20, 20)),
+    {.name = "cones", .kind = K_CUSTOM, .fn = bind_cones},
+    NUM(MP, cone_radius, VD_DIM_LENGTH, R_CC(0, 1)),
+    CURVE(MP, path_offset, VD_DIM_LENGTH, R_CC(-1e6, 1e6), VD_DIM_LENGTH, R_CC(-100, 100), 1),
+    NUM(MP, sine_frequency, VD_DIM_FREQ, R_OC(0, 10)),
+    NUM(MP, dwell, VD_DIM_TIME, R_CC(0, 10)),
+    NUM(MP, sine_scale, VD_DIM_NONE, R_OC(0, 20)),
+    NUM(MP, sis_rate, VD_DIM_ANGVEL, R_OC(0, 100)),
+    NUM(MP, brake_decel, VD_DIM_ACCEL, R_OC(0, 20)),
 };
 static const cfg_table t_maneuver = TABLE(maneuver_keys);
+
+static void set_driver_mode(void *f, int v)
+{
+    *(vd_driver_mode *)f = (vd_driver_mode)v;
+}
+static const char *const driver_mode_names[] = {"open-loop", "vedyna", NULL};
+static const int driver_mode_values[] = {VD_DRIVER_OPEN_LOOP, VD_DRIVER_VEDYNA};
+static void set_throttle_mode(void *f, int v)
+{
+    *(vd_throttle_mode *)f = (vd_throttle_mode)v;
+}
+static const char *const throttle_mode_names[] = {"control", "hold", "coast", NULL};
+static const int throttle_mode_values[] = {VD_THROTTLE_CONTROL, VD_THROTTLE_HOLD,
+                                           VD_THROTTLE_COAST};
+
+typedef vd_driver_params DRP;
+static const cfg_key driver_keys[] = {
+    {.name = "mode",
+     .kind = K_ENUM,
+     .off = offsetof(DRP, mode),
+     .enum_names = driver_mode_names,
+     .enum_values = driver_mode_values,
+     .enum_set = set_driver_mode},
+    NUM(DRP, omega_lat, VD_DIM_ANGVEL, R_OC(0, 100)),
+    NUM(DRP, zeta_lat, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(DRP, omega_lon, VD_DIM_ANGVEL, R_OC(0, 100)),
+    NUM(DRP, zeta_lon, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(DRP, max_stw_angle, VD_DIM_ANGLE, R_OC(0, 4 * PI)),
+    NUM(DRP, max_stw_rate, VD_DIM_ANGVEL, R_OC(0, 100)),
+    NUM(DRP, max_pedal_rate, VD_DIM_FREQ, R_OC(0, 1000)),
+    NUM(DRP, delay, VD_DIM_TIME, R_CC(0, 0.4)),
+    {.name = "online_speed", .kind = K_BOOL, .off = offsetof(DRP, online_speed)},
+    NUM(DRP, ay_fraction, VD_DIM_NONE, R_OC(0, 1.5)),
+    {.name = "throttle",
+     .kind = K_ENUM,
+     .off = offsetof(DRP, throttle_mode),
+     .enum_names = throttle_mode_names,
+     .enum_values = throttle_mode_values,
+     .enum_set = set_throttle_mode},
+};
+static const cfg_table t_driver = TABLE(driver_keys);
 
 typedef vd_road_params RP;
 static const cfg_key road_keys[] = {
@@ -1245,6 +1357,8 @@ static const cfg_key scenario_keys[] = {
     MAP("external", offsetof(SC, external), t_external),
     {.name = "criteria", .kind = K_CUSTOM, .fn = bind_criteria},
     NUM(SC, max_sideslip, VD_DIM_ANGLE, R_OC(0, PI)),
+    NUM(SC, max_roll, VD_DIM_ANGLE, R_OC(0, PI)),
+    MAP("driver", offsetof(SC, driver), t_driver),
 };
 const cfg_table cfg_scenario_table = TABLE(scenario_keys);
 

@@ -3,6 +3,8 @@
 #ifndef VDTEST_MANEUVER_DRIVER_H
 #define VDTEST_MANEUVER_DRIVER_H
 
+#include "course.h"
+#include "vdtest/driver.h"
 #include "vdtest/maneuver.h"
 #include "vdtest/model.h"
 #include "vdtest/sim.h"
@@ -14,6 +16,19 @@ typedef struct vd_man_point { /* steady-circle: one speed point's means */
 } vd_man_point;
 
 typedef struct vd_man_state {
+    /* closed loop: course, driver, monitors */
+    vd_course course;
+    vd_driver_state drv;
+    int hint;
+    int in_section, passed_begin, done_closed;
+    double entry_speed, min_speed, max_path_err, lift_time;
+    int cone_hit[VD_MAX_CONES];
+    int n_hits, last_cone;
+    int rolled, off_road;
+    double roll_time, roll_station, off_time;
+    int roll_cone;
+    int lift_side; /* +1 left wheels lifted, -1 right, 0 none */
+    double lift_since;
     /* speed controller */
     double v_set, i_speed, throttle_hold;
     int throttle_frozen;
@@ -44,7 +59,7 @@ typedef struct vd_man_state {
     double max_rad_err;
 } vd_man_state;
 
-void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms);
+void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double dt);
 /* Driver inputs for the step that starts at time t. */
 void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double t,
                    double dt, vd_vehicle_inputs *in);

@@ -60,14 +60,70 @@ double vd_man_duration(const vd_scenario *sc)
     return sc->simulation.duration;
 }
 
-void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms)
+static int closed_loop(const vd_scenario *sc)
 {
-    (void)m;
+    switch (sc->maneuver.type) {
+    case VD_MAN_SLALOM:
+    case VD_MAN_ISO3888_1:
+    case VD_MAN_ISO3888_2:
+    case VD_MAN_PATH:
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double dt)
+{
     memset(ms, 0, sizeof *ms);
+    vd_course_build(sc, m->p, &ms->course);
+    vd_driver_init(&sc->driver, dt, &ms->drv);
+    ms->min_speed = 1e30;
+    ms->last_cone = -1;
+    ms->roll_cone = -1;
     ms->v_set = sc->maneuver.initial_speed;
     ms->t60 = ms->t100 = ms->t80 = ms->t120 = ms->t402 = NAN;
     ms->t_stop = NAN;
     ms->t_peak = ms->t90 = NAN;
+}
+
+/* Closed loop: the VEDYNA driver follows the course's set point; the
+ * pedals follow the maneuver's throttle mode in the test section. */
+static void closed_loop_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
+                               double dt, vd_vehicle_inputs *in)
+{
+    const vd_driver_params *dp = &sc->driver;
+    double cg[3], s, r;
+    vd_model_cg(m, cg);
+    vd_road_project(m->road, cg[0], cg[1], &ms->hint, &s, &r);
+    vd_driver_target tg;
+    vd_course_offset(&ms->course, s, &tg.r, &tg.dr, &tg.ddr);
+    double v = sc->maneuver.initial_speed;
+    if (dp->online_speed) {
+        /* the speed the path's curvature allows one second ahead */
+        double look = s + fmax(m->out.speed, 5.0), r2, dr2, ddr2, x, y, h, k;
+        vd_course_offset(&ms->course, look, &r2, &dr2, &ddr2);
+        vd_road_point(m->road, look, 0.0, &x, &y, &h, &k);
+        double kap = fabs(k) + fabs(ddr2), mu = 0.5 * (m->out.w[0].mu + m->out.w[1].mu);
+        if (kap > 1e-6) {
+            double vmax = sqrt(dp->ay_fraction * mu * G_ACC / kap);
+            if (vmax < v)
+                v = vmax;
+        }
+    }
+    tg.v = v;
+    tg.dv = 0.0;
+    tg.control_speed = 1;
+    if (s >= ms->course.s_begin && dp->throttle_mode != VD_THROTTLE_CONTROL) {
+        if (!ms->throttle_frozen) {
+            ms->throttle_frozen = 1;
+            ms->throttle_hold = dp->throttle_mode == VD_THROTTLE_HOLD ? ms->drv.throttle : 0.0;
+        }
+        tg.control_speed = 0;
+        in->throttle = ms->throttle_hold;
+        in->brake_pedal = 0.0;
+    }
+    vd_driver_step(dp, m->road, m, &tg, dt, &ms->drv, in);
 }
 
 static double ramp(double t, double t0, double dur, double amp)
@@ -91,6 +147,12 @@ void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, d
             in->f_ext[k] = sc->external.force[k];
             in->m_ext[k] = sc->external.moment[k];
         }
+    }
+    if (closed_loop(sc)) {
+        closed_loop_inputs(sc, m, ms, dt, in);
+        in->throttle = clamp(in->throttle, 0.0, 1.0);
+        in->brake_pedal = clamp(in->brake_pedal, 0.0, 1.0);
+        return;
     }
     switch (mp->type) {
     case VD_MAN_ACCELERATION:
@@ -131,6 +193,7 @@ void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, d
         in->stw_angle = i * (L / mp->radius + L * (1.0 * e + 2.0 * ms->i_curv));
         break;
     }
+    default:
     case VD_MAN_OPEN_LOOP:
         if (mp->throttle_table.n > 0)
             in->throttle = vd_curve_eval(&mp->throttle_table, t);
@@ -144,6 +207,89 @@ void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, d
     }
     in->throttle = clamp(in->throttle, 0.0, 1.0);
     in->brake_pedal = clamp(in->brake_pedal, 0.0, 1.0);
+}
+
+/* Two-wheel lift and rollover: both wheels of one side off the ground;
+ * the car has rolled over once its CG has passed the line of the loaded
+ * side's contact points (the point of no return without a side force
+ * pushing it back), or beyond the scenario's roll bound. */
+static int rollover_check(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double dt)
+{
+    const vd_vehicle_out *o = &m->out;
+    int left = o->w[VD_FL].fz <= 0.0 && o->w[VD_RL].fz <= 0.0;
+    int right = o->w[VD_FR].fz <= 0.0 && o->w[VD_RR].fz <= 0.0;
+    if (!left && !right)
+        return 0;
+    ms->lift_time += dt;
+    double cg[3];
+    vd_model_cg(m, cg);
+    double psi = m->s.ang[2], nx = -sin(psi), ny = cos(psi); /* car's left */
+    int a = left ? VD_FR : VD_FL, b = left ? VD_RR : VD_RL;  /* the loaded side */
+    double px = 0.5 * (o->w[a].contact[0] + o->w[b].contact[0]);
+    double py = 0.5 * (o->w[a].contact[1] + o->w[b].contact[1]);
+    double d = (cg[0] - px) * nx + (cg[1] - py) * ny; /* CG left of the loaded line */
+    int over = left ? d < 0.0 : d > 0.0;
+    if (over || fabs(m->s.ang[0]) > sc->max_roll) {
+        double s, r;
+        vd_road_project(m->road, cg[0], cg[1], &ms->hint, &s, &r);
+        ms->rolled = 1;
+        ms->roll_time = m->s.t;
+        ms->roll_station = s;
+        ms->roll_cone = ms->last_cone;
+        return 1;
+    }
+    return 0;
+}
+
+/* Closed loop: section, path error, cones (footprint vs cone), off-road. */
+static int closed_loop_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms)
+{
+    const vd_course *c = &ms->course;
+    const vd_vehicle_params *p = m->p;
+    double cg[3], s, r;
+    vd_model_cg(m, cg);
+    vd_road_project(m->road, cg[0], cg[1], &ms->hint, &s, &r);
+    double rd, drd, ddrd;
+    vd_course_offset(c, s, &rd, &drd, &ddrd);
+    double v = m->out.speed;
+    if (s >= c->s_begin && !ms->passed_begin) {
+        ms->passed_begin = 1;
+        ms->entry_speed = v;
+    }
+    if (s >= c->s_begin && s <= c->s_end) {
+        if (fabs(r - rd) > ms->max_path_err)
+            ms->max_path_err = fabs(r - rd);
+        if (v < ms->min_speed)
+            ms->min_speed = v;
+    }
+    if (fabs(r) > sc->road.half_width) {
+        ms->off_road = 1;
+        ms->off_time = m->s.t;
+        return 1;
+    }
+    /* cones: the footprint (overall length and width about the CG) */
+    double psi = m->s.ang[2], cp = cos(psi), sp = sin(psi);
+    double xf = p->cg_to_front_axle + p->dimensions.front_overhang;
+    double xr = -(p->wheelbase - p->cg_to_front_axle) - p->dimensions.rear_overhang;
+    double hw = 0.5 * p->dimensions.width, rc = sc->maneuver.cone_radius;
+    for (int i = 0; i < c->n_cones; i++) {
+        const vd_cone *k = &c->cones[i];
+        if (k->s <= s && i > ms->last_cone)
+            ms->last_cone = i;
+        if (fabs(k->s - s) > 8.0 || ms->cone_hit[i])
+            continue;
+        double x, y, h, kap;
+        vd_road_point(m->road, k->s, k->r, &x, &y, &h, &kap);
+        double dx = x - cg[0], dy = y - cg[1];
+        double xl = dx * cp + dy * sp, yl = -dx * sp + dy * cp;
+        double ex = xl > xf ? xl - xf : (xl < xr ? xr - xl : 0.0);
+        double ey = fabs(yl) > hw ? fabs(yl) - hw : 0.0;
+        if (ex * ex + ey * ey < rc * rc) {
+            ms->cone_hit[i] = 1;
+            ms->n_hits++;
+        }
+    }
+    return s > c->s_end + 30.0;
 }
 
 int vd_man_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
@@ -167,6 +313,10 @@ int vd_man_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
         ms->spin_time = t;
         return 1;
     }
+    if (rollover_check(sc, m, ms, dt))
+        return 1;
+    if (closed_loop(sc))
+        return closed_loop_observe(sc, m, ms);
     switch (mp->type) {
     case VD_MAN_ACCELERATION: {
         double kmh = v * KMH;
@@ -290,6 +440,7 @@ int vd_man_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
         }
         break;
     }
+    default:
     case VD_MAN_OPEN_LOOP:
         break;
     }
@@ -410,8 +561,27 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
         break;
     }
     case VD_MAN_OPEN_LOOP:
+    case VD_MAN_SINE_DWELL:
+    case VD_MAN_BRAKING_TURN:
+        break;
+    case VD_MAN_SLALOM:
+    case VD_MAN_ISO3888_1:
+    case VD_MAN_ISO3888_2:
+    case VD_MAN_PATH:
+        kpi(res, "cone_hits", ms->n_hits);
+        kpi(res, "max_path_error_m", ms->max_path_err);
+        kpi(res, "entry_speed_kmh", ms->passed_begin ? ms->entry_speed * KMH : NAN);
+        kpi(res, "min_speed_kmh", ms->min_speed < 1e29 ? ms->min_speed * KMH : NAN);
         break;
     }
+    res->n_hit_cones = 0;
+    for (int i = 0; i < ms->course.n_cones && res->n_hit_cones < VD_MAX_CONES; i++)
+        if (ms->cone_hit[i])
+            res->hit_cones[res->n_hit_cones++] = i;
+    kpi(res, "two_wheel_lift_time_s", ms->lift_time);
+    kpi(res, "rollover_time_s", ms->rolled ? ms->roll_time : NAN);
+    kpi(res, "rollover_station_m", ms->rolled ? ms->roll_station : NAN);
+    kpi(res, "rollover_cone", ms->rolled ? ms->roll_cone : NAN);
     kpi(res, "max_ay_mps2", ms->max_ay);
     kpi(res, "max_roll_deg", ms->max_roll * DEG);
     kpi(res, "max_yaw_rate_dps", ms->max_r * DEG);
@@ -421,11 +591,32 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
     /* verdict */
     res->verdict = VD_PASS;
     res->reason[0] = '\0';
+    if (ms->rolled) {
+        res->verdict = VD_FAIL;
+        snprintf(res->reason, sizeof res->reason,
+                 "rollover at t=%.2f s, station %.1f m (after cone %d)", ms->roll_time,
+                 ms->roll_station, ms->roll_cone);
+        return;
+    }
     if (ms->spun) {
         res->verdict = VD_FAIL;
         snprintf(res->reason, sizeof res->reason, "spin-out: sideslip beyond %.0f deg at t=%.2f s",
                  sc->max_sideslip * DEG, ms->spin_time);
         return;
+    }
+    if (ms->off_road) {
+        res->verdict = VD_FAIL;
+        snprintf(res->reason, sizeof res->reason, "off the road at t=%.2f s", ms->off_time);
+        return;
+    }
+    if (ms->n_hits > 0) {
+        res->verdict = VD_FAIL;
+        int len = snprintf(res->reason, sizeof res->reason, "cone hit: %d cone%s (", ms->n_hits,
+                           ms->n_hits > 1 ? "s" : "");
+        for (int i = 0; i < res->n_hit_cones && len < (int)sizeof res->reason - 16; i++)
+            len += snprintf(res->reason + len, sizeof res->reason - (size_t)len, "%s%d",
+                            i ? ", " : "", res->hit_cones[i]);
+        snprintf(res->reason + len, sizeof res->reason - (size_t)len, ")");
     }
     for (int c = 0; c < sc->n_criteria; c++) {
         const vd_criterion *cr = &sc->criteria[c];
@@ -438,6 +629,8 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
             }
         const char *why = NULL;
         char buf[200];
+        size_t len0 = strlen(res->reason);
+        (void)len0;
         if (!found || isnan(v))
             why = "not reached";
         else if (cr->has_min && v < cr->min) {

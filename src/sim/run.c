@@ -153,7 +153,7 @@ vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_r
         snprintf(res->fail_state, sizeof res->fail_state, "%s", err ? err->msg : "");
         goto cleanup;
     }
-    vd_man_init(sc, m, ms);
+    vd_man_init(sc, m, ms, dt);
     /* the trace's columns: the scenario's list, else the default set */
     int cols[NSIG], ncol = 0;
     if (sc->simulation.n_signals > 0) {

@@ -23,6 +23,12 @@ void vd_tire_steady(const vd_tire_params *p, double fz, double mu, double sx, do
 void vd_tire_steady_c(const vd_tire_coef *c, double fz, double mu, double sx, double sy,
                       vd_tire_force *out);
 
+/* Lateral slip sy (= tan of the slip angle) at which the pure-lateral
+ * characteristic gives the side force fy at load fz and road mu (the
+ * inverse of TMeasy's rational part, exact up to the peak); |fy| beyond the
+ * peak saturates at the peak slip. Sign follows fy. */
+double vd_tire_lateral_slip_for(const vd_tire_coef *c, double fz, double mu, double fy);
+
 /* Pure-slip cornering stiffness dFy/dsy at sy = 0 for load fz [N/rad]. */
 double vd_tire_cornering_stiffness(const vd_tire_params *p, double fz);
 /* Load-dependent characteristic values (forces absolute) at fz and mu. */

@@ -258,8 +258,9 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
     s->pos[1] = y0 + sy * xs;
     s->pos[2] = g->hs; /* flat start: road height at the start is taken as 0 */
     if (road) {
-        double h, n[3], mu;
-        vd_road_query(road, x0, y0, &h, n, &mu);
+        double h, n[3], mu, rs, ro;
+        int hint = 0;
+        vd_road_query(road, x0, y0, &hint, &h, n, &mu, &rs, &ro);
         s->pos[2] += h;
     }
     s->ang[2] = yaw0;
@@ -388,8 +389,8 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         cross(W, rho[i], wr);
         for (int k = 0; k < 3; k++)
             vb[k] = V[k] + wr[k] + w->zeta_dot * g->e_dir[i][k];
-        double hgt;
-        vd_road_query(m->road, pw[0], pw[1], &hgt, nw, &mu[i]);
+        double hgt, st_s, st_r;
+        vd_road_query(m->road, pw[0], pw[1], &m->road_hint[i], &hgt, nw, &mu[i], &st_s, &st_r);
         if (nw[0] == 0.0 && nw[1] == 0.0) {
             n[0] = R[2][0]; /* level road: the normal in body axes is R^T e_z */
             n[1] = R[2][1];
@@ -767,9 +768,11 @@ double vd_model_energy(const vd_model *m)
         if (z < -sp->rebound_stop_gap)
             e += 0.5 * sp->rebound_stop_rate * (z + sp->rebound_stop_gap) *
                  (z + sp->rebound_stop_gap);
-        double hgt = 0.0, n[3], mu;
+        double hgt = 0.0, n[3], mu, st_s, st_r;
+        int hint = m->road_hint[i];
         if (m->road)
-            vd_road_query(m->road, s->pos[0] + pw[0], s->pos[1] + pw[1], &hgt, n, &mu);
+            vd_road_query(m->road, s->pos[0] + pw[0], s->pos[1] + pw[1], &hint, &hgt, n, &mu,
+                          &st_s, &st_r);
         double defl = t->radius - (zc - hgt);
         if (defl > 0.0)
             e += 0.5 * t->cz * defl * defl;

@@ -179,3 +179,27 @@ void vd_tire_steady(const vd_tire_params *p, double fz, double mu, double sx, do
     vd_tire_prepare(p, &c);
     vd_tire_steady_c(&c, fz, mu, sx, sy, out);
 }
+
+double vd_tire_lateral_slip_for(const vd_tire_coef *c, double fz, double mu, double fy)
+{
+    if (fz <= 0.0 || fy == 0.0)
+        return 0.0;
+    double ms = mu / c->mu_nom;
+    double df0 = fz * (c->da[3] + c->db[3] * fz);
+    double sm = c->lc[2] + c->ld[2] * fz;
+    double fm = fz * (c->da[4] + c->db[4] * fz) * ms;
+    double F = fabs(fy);
+    if (F >= fm)
+        return fy > 0 ? sm : -sm;
+    /* F (1 + s^2/sM^2 + a s/sM) = dF0 s, a = dF0 sM/FM - 2: the smaller root */
+    double a = df0 * sm / fm - 2.0;
+    double A = F / (sm * sm), B = F * a / sm - df0, C = F;
+    double disc = B * B - 4.0 * A * C;
+    if (disc < 0.0)
+        disc = 0.0;
+    /* -B > 0; the stable form of the smaller root: 2C / (-B + sqrt(disc)) */
+    double sy = 2.0 * C / (-B + sqrt(disc));
+    if (sy > sm)
+        sy = sm;
+    return fy > 0 ? sy : -sy;
+}

@@ -1,0 +1,52 @@
+/* vdtest — the VEDYNA virtual driver: nonlinear position control of the CG
+ * on the road (REFERENCE.md s.10).
+ *
+ * A set point travels along the nominal path: station s_d(t) at the speed
+ * set point, offset r_d(s) from the course. Linear error dynamics are
+ * imposed on station and offset (natural frequency, damping); the wanted
+ * CG acceleration is taken into body axes and decoupled with a single-track
+ * model: the rear axle's side force is a state (the model's, measured), so
+ * the front axle must supply the rest; the front slip angle that gives it
+ * comes from inverting the tire characteristic at the front wheels' load
+ * and friction (saturated at the peak), the road-wheel angle from the front
+ * axle's kinematics, the steering-wheel angle from the ratio and the column
+ * compliance. The longitudinal force becomes throttle through the engine
+ * map, converter and gear, or brake pressure through the brake gain.
+ * Steering and pedal rates, the steering-wheel angle and a transport delay
+ * are limited like a driver's. */
+#ifndef VDTEST_DRIVER_H
+#define VDTEST_DRIVER_H
+
+#include "vdtest/model.h"
+#include "vdtest/road.h"
+#include "vdtest/scenario.h"
+
+#define VD_DRIVER_DELAY_MAX 4096
+
+typedef struct vd_driver_target {
+    double r, dr, ddr; /* set-point offset and its derivatives in station */
+    double v;          /* speed set point [m/s] */
+    double dv;         /* its time derivative [m/s^2] */
+    int control_speed; /* 0: leave the pedals to the caller */
+} vd_driver_target;
+
+typedef struct vd_driver_state {
+    int started;
+    double s_d;        /* set-point station [m] */
+    double stw, throttle, brake; /* last commands (after limits) */
+    int hint;          /* road segment hint */
+    int n_delay, head; /* delay line of commands */
+    double buf[VD_DRIVER_DELAY_MAX][3];
+    /* diagnostics of the last step */
+    double s, r, r_d, ds, dr;
+    double fy_front_wanted;
+} vd_driver_state;
+
+void vd_driver_init(const vd_driver_params *dp, double dt, vd_driver_state *ds);
+
+/* Commands for the next step from the model's current state. */
+void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_model *m,
+                    const vd_driver_target *tg, double dt, vd_driver_state *ds,
+                    vd_vehicle_inputs *in);
+
+#endif

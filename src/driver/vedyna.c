@@ -1,0 +1,162 @@
+/* vdtest — the VEDYNA virtual driver (see include/vdtest/driver.h). */
+#include <math.h>
+#include <string.h>
+
+#include "../vehicle/internal.h"
+#include "vdtest/driver.h"
+
+#define G_ACC 9.80665
+
+static double clamp(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static double rate_limit(double prev, double want, double rate, double dt)
+{
+    double d = rate * dt;
+    return prev + clamp(want - prev, -d, d);
+}
+
+void vd_driver_init(const vd_driver_params *dp, double dt, vd_driver_state *ds)
+{
+    memset(ds, 0, sizeof *ds);
+    int n = (int)lround(dp->delay / dt);
+    ds->n_delay = n < 0 ? 0 : (n >= VD_DRIVER_DELAY_MAX ? VD_DRIVER_DELAY_MAX - 1 : n);
+}
+
+/* Engine torque for a wanted shaft force, through gear, final drive,
+ * efficiency and the converter's present torque ratio; then the throttle
+ * that gives it at the present engine speed. */
+static double throttle_for(const vd_model *m, double fx)
+{
+    const vd_powertrain_params *pt = &m->p->powertrain;
+    const vd_gearbox_params *gb = &pt->gearbox;
+    int gear = m->s.gear > 0 ? m->s.gear : 1;
+    double ratio = gb->ratios[gear - 1] * gb->final_drive;
+    double r = m->g.r_static[0];
+    double we = m->s.engine_speed;
+    double wt = m->out.turbine_speed;
+    double sr = we > 1.0 ? clamp(wt / we, 0.0, 1.0) : 0.0;
+    double tr = vd_curve_eval(&pt->converter.torque_ratio, sr);
+    double te = fx * r / (ratio * gb->efficiency * tr);
+    double full = vd_curve_eval(&pt->engine.full_load, we);
+    double drag = vd_curve_eval(&pt->engine.drag, we);
+    return clamp((te - drag) / (full - drag), 0.0, 1.0);
+}
+
+void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_model *m,
+                    const vd_driver_target *tg, double dt, vd_driver_state *ds,
+                    vd_vehicle_inputs *in)
+{
+    const vd_vehicle_params *p = m->p;
+    const vd_vehicle_state *st = &m->s;
+    const vd_vehicle_out *o = &m->out;
+    /* where the CG is, in the road's track system */
+    double cg[3];
+    vd_model_cg(m, cg);
+    double s, r, xr, yr, psi_r, kappa;
+    vd_road_project(road, cg[0], cg[1], &ds->hint, &s, &r);
+    vd_road_point(road, s, 0.0, &xr, &yr, &psi_r, &kappa);
+    double psi = st->ang[2], dpsi = psi - psi_r;
+    double u = st->vel[0], v = st->vel[1], rr = st->rate[2];
+    /* CG velocity in the road frame (planar) */
+    double vt = u * cos(dpsi) - v * sin(dpsi), vn = u * sin(dpsi) + v * cos(dpsi);
+    double sdot = vt / (1.0 - kappa * r), rdot = vn;
+    if (!ds->started) {
+        ds->s_d = s;
+        ds->started = 1;
+    }
+    /* lateral: r'' wanted = r_d'' + 2 zeta w (r_d' - r') + w^2 (r_d - r),
+     * with r_d a function of the station; normal acceleration adds the road
+     * curvature's centripetal part */
+    double w = dp->omega_lat, z = dp->zeta_lat;
+    double rd_dot = tg->dr * sdot;
+    double rd_ddot = tg->ddr * sdot * sdot + tg->dr * o->acc_body[0];
+    double an = rd_ddot + 2.0 * z * w * (rd_dot - rdot) + w * w * (tg->r - r) +
+                kappa * sdot * sdot * (1.0 - kappa * r);
+    /* longitudinal: the set point runs at the speed set point */
+    double at = 0.0;
+    if (tg->control_speed) {
+        ds->s_d += tg->v * dt;
+        /* a car that cannot keep up does not wind the set point up */
+        ds->s_d = clamp(ds->s_d, s - 5.0, s + 5.0);
+        double wl = dp->omega_lon, zl = dp->zeta_lon;
+        at = tg->dv + 2.0 * zl * wl * (tg->v - sdot) + wl * wl * (ds->s_d - s);
+    } else {
+        ds->s_d = s;
+    }
+    /* into body axes */
+    double ax = at * cos(dpsi) + an * sin(dpsi);
+    double ay = -at * sin(dpsi) + an * cos(dpsi);
+    double mass = p->mass;
+    /* single-track decoupling: the rear axle's side force is what the tires
+     * give now; the front must supply the rest */
+    double fyr = o->w[VD_RL].fy + o->w[VD_RR].fy;
+    double delta0 = st->rack_angle;
+    double fyf = (mass * ay - fyr) / cos(delta0);
+    /* front slip (tan of the slip angle) for that force at the front loads
+     * and friction, saturated at the tires' peak */
+    double sy = 0.0;
+    for (int i = VD_FL; i <= VD_FR; i++)
+        sy += 0.5 * vd_tire_lateral_slip_for(&m->g.tc[0], o->w[i].fz, o->w[i].mu, 0.5 * fyf);
+    ds->fy_front_wanted = fyf;
+    /* road-wheel angle: the front axle's velocity direction plus the slip
+     * angle; steering wheel: ratio, and the column wind-up the kingpin
+     * moments cause (the driver holds against it) */
+    double uu = fabs(u) > 1.0 ? u : (u >= 0 ? 1.0 : -1.0);
+    double a_f = m->g.r_wheel[0][0];
+    double beta_f = atan2(v + a_f * rr, uu);
+    double delta = beta_f + atan(sy);
+    double kp = 0.0;
+    for (int i = 0; i < 2; i++)
+        kp += o->w[i].mz - p->steering.caster_trail * o->w[i].fy;
+    double stw = p->steering.ratio * delta - kp / (p->steering.ratio * p->steering.column_stiffness);
+    /* longitudinal force: inertia, drag, rolling resistance, and the share
+     * of the front side force along x */
+    double thr = in->throttle, brk = in->brake_pedal;
+    if (tg->control_speed) {
+        const vd_aero_params *ae = &p->aero;
+        double fres = 0.5 * ae->air_density * ae->drag_coefficient * ae->frontal_area * u * fabs(u) +
+                      p->tire[0].rolling_resistance * mass * G_ACC;
+        double fx = mass * ax + fres + fyf * sin(delta0);
+        if (fx >= 0.0) {
+            thr = throttle_for(m, fx);
+            brk = 0.0;
+        } else {
+            thr = 0.0;
+            brk = clamp(-fx * m->g.r_static[0] / p->brakes.max_torque, 0.0, 1.0);
+        }
+    }
+    /* a driver's limits */
+    stw = clamp(stw, -dp->max_stw_angle, dp->max_stw_angle);
+    stw = rate_limit(ds->stw, stw, dp->max_stw_rate, dt);
+    thr = rate_limit(ds->throttle, thr, dp->max_pedal_rate, dt);
+    brk = rate_limit(ds->brake, brk, dp->max_pedal_rate, dt);
+    ds->stw = stw;
+    ds->throttle = thr;
+    ds->brake = brk;
+    /* transport delay */
+    if (ds->n_delay > 0) {
+        int n = ds->n_delay + 1;
+        double *slot = ds->buf[ds->head];
+        double out_stw = slot[0], out_thr = slot[1], out_brk = slot[2];
+        slot[0] = stw;
+        slot[1] = thr;
+        slot[2] = brk;
+        ds->head = (ds->head + 1) % n;
+        stw = out_stw;
+        thr = out_thr;
+        brk = out_brk;
+    }
+    in->stw_angle = stw;
+    if (tg->control_speed) {
+        in->throttle = thr;
+        in->brake_pedal = brk;
+    }
+    ds->s = s;
+    ds->r = r;
+    ds->r_d = tg->r;
+    ds->ds = sdot;
+    ds->dr = rdot;
+}

@@ -1,0 +1,33 @@
+/* vdtest — the course of a closed-loop maneuver: cones and the CG set-point
+ * offset r_d(s) from the road centre line, built from the standard's
+ * numbers and the vehicle's width. */
+#ifndef VDTEST_MANEUVER_COURSE_H
+#define VDTEST_MANEUVER_COURSE_H
+
+#include "vdtest/scenario.h"
+#include "vdtest/vehicle.h"
+
+#define VD_COURSE_MAX_PIECES 16
+
+typedef struct vd_course {
+    int n_cones;
+    vd_cone cones[VD_MAX_CONES];
+    double s_begin, s_end; /* test section (entry gate .. exit) [m] */
+    /* slalom: r_d = A w(s) cos(pi (s - s0)/d) */
+    int slalom;
+    double s0, d, amp, s_last;
+    /* piecewise offset: holds r = hr[i] on [hs0[i], hs1[i]], quintic
+     * transitions between consecutive holds */
+    int n_holds;
+    double hs0[VD_COURSE_MAX_PIECES], hs1[VD_COURSE_MAX_PIECES], hr[VD_COURSE_MAX_PIECES];
+    /* explicit offset table (path maneuver) */
+    const vd_curve *table;
+} vd_course;
+
+/* Build cones and set-point path for the scenario's maneuver type. */
+void vd_course_build(const vd_scenario *sc, const vd_vehicle_params *veh, vd_course *c);
+
+/* Set-point offset and its first and second derivatives in station. */
+void vd_course_offset(const vd_course *c, double s, double *r, double *dr, double *ddr);
+
+#endif
