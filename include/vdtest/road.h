@@ -16,6 +16,7 @@ typedef struct vd_road_seg {
     int kind;          /* evaluation: 0 line, 1 arc (closed form), 2 clothoid (series from knots) */
     int knot0, nknot;  /* clothoid: knots knot0 .. knot0 + nknot - 1 (start .. end), dstep apart */
     double dstep;      /* [m] */
+    double len;        /* [m] */
     double c, sn;      /* cos, sin of the start heading h0 */
     double k0, dk;     /* curvature at the start [1/m] and its rate along s [1/m^2] */
     double cx, cy;     /* arc: centre of curvature [m] */

@@ -51,6 +51,7 @@ typedef struct vd_driver_params {
     double zeta_lat;      /* lateral damping ratio [-] */
     double omega_lon;     /* longitudinal (station) error dynamics [rad/s] */
     double zeta_lon;      /* [-] */
+    double yaw_damping;   /* yaw-rate feedback that damps the zero dynamics [1/s] */
     double max_stw_angle; /* steering-wheel angle limit [rad] */
     double max_stw_rate;  /* steering-wheel rate limit [rad/s] */
     double max_pedal_rate; /* throttle/brake pedal rate limit [1/s] */

@@ -1220,6 +1220,7 @@ static const cfg_key driver_keys[] = {
     NUM(DRP, zeta_lat, VD_DIM_NONE, R_OC(0, 10)),
     NUM(DRP, omega_lon, VD_DIM_ANGVEL, R_OC(0, 100)),
     NUM(DRP, zeta_lon, VD_DIM_NONE, R_OC(0, 10)),
+    NUM(DRP, yaw_damping, VD_DIM_FREQ, R_CC(0, 100)),
     NUM(DRP, max_stw_angle, VD_DIM_ANGLE, R_OC(0, 4 * PI)),
     NUM(DRP, max_stw_rate, VD_DIM_ANGVEL, R_OC(0, 100)),
     NUM(DRP, max_pedal_rate, VD_DIM_FREQ, R_OC(0, 1000)),

@@ -95,6 +95,13 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
     double fyr = o->w[VD_RL].fy + o->w[VD_RR].fy;
     double delta0 = st->rack_angle;
     double fyf = (mass * ay - fyr) / cos(delta0);
+    /* The yaw motion is the zero dynamics of CG position control: for a car
+     * it is a lightly damped mode (zeta ~ L C_r b / (2 sqrt(L C_r I) u),
+     * 0.35 at 80 km/h) that limit handling and the column lag make worse.
+     * A yaw-rate term towards the path's yaw rate damps it; its lateral
+     * side effect is corrected by the position loop. */
+    double r_ref = sdot * (kappa + tg->ddr);
+    fyf += dp->yaw_damping * p->inertia.yaw / m->g.r_wheel[0][0] * (r_ref - rr);
     /* front slip (tan of the slip angle) for that force at the front loads
      * and friction, saturated at the tires' peak */
     double sy = 0.0;
