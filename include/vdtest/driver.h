@@ -24,6 +24,7 @@
 #define VD_DRIVER_DELAY_MAX 4096
 
 typedef struct vd_driver_target {
+    double s, off;     /* where the CG is: station and offset (vd_road_project) */
     double r, dr, ddr; /* set-point offset and its derivatives in station */
     double v;          /* speed set point [m/s] */
     double dv;         /* its time derivative [m/s^2] */

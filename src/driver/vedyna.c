@@ -53,10 +53,7 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
     const vd_vehicle_state *st = &m->s;
     const vd_vehicle_out *o = &m->out;
     /* where the CG is, in the road's track system */
-    double cg[3];
-    vd_model_cg(m, cg);
-    double s, r, xr, yr, psi_r, kappa;
-    vd_road_project(road, cg[0], cg[1], &ds->hint, &s, &r);
+    double s = tg->s, r = tg->off, xr, yr, psi_r, kappa;
     vd_road_point(road, s, 0.0, &xr, &yr, &psi_r, &kappa);
     double psi = st->ang[2], dpsi = psi - psi_r;
     double u = st->vel[0], v = st->vel[1], rr = st->rate[2];

@@ -60,7 +60,8 @@ static void add_hold(vd_course *c, double s0, double s1, double r)
     }
 }
 
-void vd_course_build(const vd_scenario *sc, const vd_vehicle_params *veh, vd_course *c)
+void vd_course_build(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_road *road,
+                     vd_course *c)
 {
     const vd_maneuver_params *mp = &sc->maneuver;
     memset(c, 0, sizeof *c);
@@ -134,6 +135,10 @@ void vd_course_build(const vd_scenario *sc, const vd_vehicle_params *veh, vd_cou
         c->n_cones = 0;
         for (int i = 0; i < mp->n_cones; i++)
             add_cone(c, mp->cones[i].s, mp->cones[i].r);
+    }
+    for (int i = 0; i < c->n_cones; i++) {
+        double h, k;
+        vd_road_point(road, c->cones[i].s, c->cones[i].r, &c->cx[i], &c->cy[i], &h, &k);
     }
 }
 

@@ -4,6 +4,7 @@
 #ifndef VDTEST_MANEUVER_COURSE_H
 #define VDTEST_MANEUVER_COURSE_H
 
+#include "vdtest/road.h"
 #include "vdtest/scenario.h"
 #include "vdtest/vehicle.h"
 
@@ -12,6 +13,7 @@
 typedef struct vd_course {
     int n_cones;
     vd_cone cones[VD_MAX_CONES];
+    double cx[VD_MAX_CONES], cy[VD_MAX_CONES]; /* cone positions, inertial [m] */
     double s_begin, s_end; /* test section (entry gate .. exit) [m] */
     /* slalom: r_d = A w(s) cos(pi (s - s0)/d) */
     int slalom;
@@ -25,7 +27,8 @@ typedef struct vd_course {
 } vd_course;
 
 /* Build cones and set-point path for the scenario's maneuver type. */
-void vd_course_build(const vd_scenario *sc, const vd_vehicle_params *veh, vd_course *c);
+void vd_course_build(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_road *road,
+                     vd_course *c);
 
 /* Set-point offset and its first and second derivatives in station. */
 void vd_course_offset(const vd_course *c, double s, double *r, double *dr, double *ddr);

@@ -28,6 +28,11 @@ typedef struct vd_man_state {
     double roll_time, roll_station, off_time;
     int roll_cone;
     int lift_side; /* +1 left wheels lifted, -1 right, 0 none */
+    /* where the CG is on the road and the set point there, for the state
+     * at time at_t (observe after a step computes it, the next step's
+     * inputs reuse it: one projection per step) */
+    int at_valid;
+    double at_t, at_s, at_r, at_rd, at_drd, at_ddrd, at_cg[3];
     double lift_since;
     /* speed controller */
     double v_set, i_speed, throttle_hold;

@@ -76,7 +76,7 @@ static int closed_loop(const vd_scenario *sc)
 void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double dt)
 {
     memset(ms, 0, sizeof *ms);
-    vd_course_build(sc, m->p, &ms->course);
+    vd_course_build(sc, m->p, m->road, &ms->course);
     vd_driver_init(&sc->driver, dt, &ms->drv);
     ms->min_speed = 1e30;
     ms->last_cone = -1;
@@ -87,17 +87,32 @@ void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, dou
     ms->t_peak = ms->t90 = NAN;
 }
 
+/* The CG's station/offset and the set point there, once per state. */
+static void where_on_course(const vd_model *m, vd_man_state *ms)
+{
+    if (ms->at_valid && ms->at_t == m->s.t)
+        return;
+    vd_model_cg(m, ms->at_cg);
+    vd_road_project(m->road, ms->at_cg[0], ms->at_cg[1], &ms->hint, &ms->at_s, &ms->at_r);
+    vd_course_offset(&ms->course, ms->at_s, &ms->at_rd, &ms->at_drd, &ms->at_ddrd);
+    ms->at_t = m->s.t;
+    ms->at_valid = 1;
+}
+
 /* Closed loop: the VEDYNA driver follows the course's set point; the
  * pedals follow the maneuver's throttle mode in the test section. */
 static void closed_loop_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
                                double dt, vd_vehicle_inputs *in)
 {
     const vd_driver_params *dp = &sc->driver;
-    double cg[3], s, r;
-    vd_model_cg(m, cg);
-    vd_road_project(m->road, cg[0], cg[1], &ms->hint, &s, &r);
     vd_driver_target tg;
-    vd_course_offset(&ms->course, s, &tg.r, &tg.dr, &tg.ddr);
+    where_on_course(m, ms);
+    double s = ms->at_s;
+    tg.s = s;
+    tg.off = ms->at_r;
+    tg.r = ms->at_rd;
+    tg.dr = ms->at_drd;
+    tg.ddr = ms->at_ddrd;
     double v = sc->maneuver.initial_speed;
     if (dp->online_speed) {
         /* the speed the path's curvature allows one second ahead */
@@ -246,11 +261,9 @@ static int closed_loop_observe(const vd_scenario *sc, const vd_model *m, vd_man_
 {
     const vd_course *c = &ms->course;
     const vd_vehicle_params *p = m->p;
-    double cg[3], s, r;
-    vd_model_cg(m, cg);
-    vd_road_project(m->road, cg[0], cg[1], &ms->hint, &s, &r);
-    double rd, drd, ddrd;
-    vd_course_offset(c, s, &rd, &drd, &ddrd);
+    where_on_course(m, ms);
+    const double *cg = ms->at_cg;
+    double s = ms->at_s, r = ms->at_r, rd = ms->at_rd;
     double v = m->out.speed;
     if (s >= c->s_begin && !ms->passed_begin) {
         ms->passed_begin = 1;
@@ -278,9 +291,7 @@ static int closed_loop_observe(const vd_scenario *sc, const vd_model *m, vd_man_
             ms->last_cone = i;
         if (fabs(k->s - s) > 8.0 || ms->cone_hit[i])
             continue;
-        double x, y, h, kap;
-        vd_road_point(m->road, k->s, k->r, &x, &y, &h, &kap);
-        double dx = x - cg[0], dy = y - cg[1];
+        double dx = c->cx[i] - cg[0], dy = c->cy[i] - cg[1];
         double xl = dx * cp + dy * sp, yl = -dx * sp + dy * cp;
         double ex = xl > xf ? xl - xf : (xl < xr ? xr - xl : 0.0);
         double ey = fabs(yl) > hw ? fabs(yl) - hw : 0.0;
