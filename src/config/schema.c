@@ -965,6 +965,220 @@ static void bind_zones(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
     memcpy(r->zones, z, (size_t)n->n * sizeof z[0]);
 }
 
+/* A curvature [1/m]: a plain number (the loader has no unit for 1/m, so a
+ * suffix, "%" included, is refused rather than misread). */
+static void bind_curvature(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                           const char *path)
+{
+    static const cfg_range kr = R_CC(-1, 1);
+    if (n->kind == CFG_SCALAR && !n->quoted && !memchr(n->text, '\0', n->len)) {
+        cfg_uparse u;
+        cfg_ures res = cfg_units_parse(n->text, VD_DIM_NONE, &u);
+        if ((res == CFG_U_OK || res == CFG_U_UNKNOWN_UNIT || res == CFG_U_WRONG_DIM) &&
+            u.has_unit) {
+            cfg_bind_error(b, n, "%s: expected a plain number in 1/m (a curvature takes no unit), "
+                                 "found '%.40s'",
+                           path, n->text);
+            return;
+        }
+    }
+    double v;
+    if (get_number(b, n, VD_DIM_NONE, &kr, path, k->name, 0, &v) == 0)
+        *(double *)((char *)base + k->off) = v;
+}
+
+/* road.centerline: a segment as written (arc: curvature or radius). */
+typedef struct seg_in {
+    int type;
+    double length, curvature_start, curvature_end, curvature, radius;
+} seg_in;
+
+static void set_seg_type(void *f, int v)
+{
+    *(int *)f = v;
+}
+static const char *const seg_type_names[] = {"line", "arc", "clothoid", NULL};
+static const int seg_type_values[] = {VD_SEG_LINE, VD_SEG_ARC, VD_SEG_CLOTHOID};
+
+#define CURV(F) {.name = #F, .kind = K_CUSTOM, .off = offsetof(seg_in, F), .fn = bind_curvature}
+static const cfg_key seg_keys[] = {
+    {.name = "type",
+     .kind = K_ENUM,
+     .required = 1,
+     .off = offsetof(seg_in, type),
+     .enum_names = seg_type_names,
+     .enum_values = seg_type_values,
+     .enum_set = set_seg_type},
+    NUMQ(seg_in, length, VD_DIM_LENGTH, R_OC(0, 1e6)),
+    CURV(curvature_start),
+    CURV(curvature_end),
+    CURV(curvature),
+    NUM(seg_in, radius, VD_DIM_LENGTH, R_CC(-1e9, 1e9)),
+};
+#undef CURV
+static const cfg_table t_seg = TABLE(seg_keys);
+
+/* road.centerline: [{type: line, length}, {type: arc, length, radius | curvature},
+ * {type: clothoid, length, curvature_start (default: where the previous
+ * segment ends), curvature_end}, ...]; curvature + = left. */
+static void bind_centerline(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                            const char *path)
+{
+    (void)k;
+    vd_road_params *r = base;
+    if (expect_seq(b, n, path, "of segments {type: line|arc|clothoid, length, ...}") != 0)
+        return;
+    if (n->n > VD_MAX_SEGMENTS) {
+        cfg_bind_error(b, n, "%s: too many segments (%d; at most %d)", path, n->n,
+                       VD_MAX_SEGMENTS);
+        return;
+    }
+    vd_road_segment sg[VD_MAX_SEGMENTS];
+    int bad = 0;
+    double kprev = 0.0; /* curvature where the previous segment ends */
+    for (int i = 0; i < n->n; i++) {
+        cfg_node *sn = n->e[i].val;
+        sn->bound = 1;
+        char sp[300];
+        snprintf(sp, sizeof sp, "%s[%d]", path, i);
+        seg_in in = {-1, NAN, NAN, NAN, NAN, NAN};
+        int before = b->errors;
+        bind_map(b, &t_seg, sn, &in, sp, sp);
+        if (b->errors != before || sn->kind != CFG_MAP) {
+            bad = 1;
+            continue;
+        }
+        const cfg_entry *eks = cfg_map_find(sn, "curvature_start");
+        const cfg_entry *eke = cfg_map_find(sn, "curvature_end");
+        const cfg_entry *ek = cfg_map_find(sn, "curvature");
+        const cfg_entry *er = cfg_map_find(sn, "radius");
+        const cfg_entry *extra;
+        vd_road_segment *s = &sg[i];
+        s->type = (vd_segment_type)in.type;
+        s->length = in.length;
+        if (in.type == VD_SEG_LINE) {
+            extra = eks ? eks : eke ? eke : ek ? ek : er;
+            if (extra) {
+                cfg_bind_error(b, extra->key, "%s.%s: a line has no curvature (use type arc or "
+                                              "clothoid)",
+                               sp, extra->key->text);
+                bad = 1;
+                continue;
+            }
+            s->curvature_start = s->curvature_end = 0.0;
+        } else if (in.type == VD_SEG_ARC) {
+            extra = eks ? eks : eke;
+            if (extra) {
+                cfg_bind_error(b, extra->key, "%s.%s: an arc takes curvature or radius "
+                                              "(curvature_start/curvature_end are for clothoids)",
+                               sp, extra->key->text);
+                bad = 1;
+                continue;
+            }
+            if (ek && er) {
+                cfg_bind_error(b, er->key, "%s: give either curvature or radius, not both", sp);
+                bad = 1;
+                continue;
+            }
+            if (!ek && !er) {
+                cfg_bind_error(b, sn, "%s: an arc needs curvature or radius", sp);
+                bad = 1;
+                continue;
+            }
+            if (er && in.radius == 0.0) {
+                cfg_bind_error(b, er->val, "%s.radius: must not be zero (a straight segment is "
+                                           "type: line)",
+                               sp);
+                bad = 1;
+                continue;
+            }
+            if (er && fabs(in.radius) < 1.0) {
+                cfg_bind_error(b, er->val, "%s.radius: must be at least 1 m either way, "
+                                           "|curvature| <= 1 1/m (got %.6g m)",
+                               sp, in.radius);
+                bad = 1;
+                continue;
+            }
+            s->curvature_start = s->curvature_end = er ? 1.0 / in.radius : in.curvature;
+        } else {
+            extra = ek ? ek : er;
+            if (extra) {
+                cfg_bind_error(b, extra->key, "%s.%s: a clothoid takes curvature_start and "
+                                              "curvature_end",
+                               sp, extra->key->text);
+                bad = 1;
+                continue;
+            }
+            if (!eke) {
+                cfg_bind_error(b, sn, "%s: missing curvature_end (a clothoid goes from "
+                                      "curvature_start, default the previous segment's end, "
+                                      "to curvature_end)",
+                               sp);
+                bad = 1;
+                continue;
+            }
+            s->curvature_start = eks ? in.curvature_start : kprev;
+            s->curvature_end = in.curvature_end;
+        }
+        kprev = s->curvature_end;
+    }
+    if (bad)
+        return;
+    r->n_segments = n->n;
+    memcpy(r->segments, sg, (size_t)n->n * sizeof sg[0]);
+}
+
+/* road.bumps: raised-cosine bumps (height > 0) and dips (< 0). */
+typedef struct bump_in {
+    double station, offset, length, width, height;
+} bump_in;
+
+static const cfg_key bump_keys[] = {
+    NUMQ(bump_in, station, VD_DIM_LENGTH, R_CC(-1e6, 1e6)),
+    NUM(bump_in, offset, VD_DIM_LENGTH, R_CC(-1e4, 1e4)),
+    NUMQ(bump_in, length, VD_DIM_LENGTH, R_OC(0, 1e4)),
+    NUMQ(bump_in, width, VD_DIM_LENGTH, R_OC(0, 1e4)),
+    NUMQ(bump_in, height, VD_DIM_LENGTH, R_CC(-1, 1)),
+};
+static const cfg_table t_bump = TABLE(bump_keys);
+
+static void bind_bumps(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                       const char *path)
+{
+    (void)k;
+    vd_road_params *r = base;
+    if (expect_seq(b, n, path, "of bumps {station, offset, length, width, height}") != 0)
+        return;
+    if (n->n > VD_MAX_BUMPS) {
+        cfg_bind_error(b, n, "%s: too many bumps (%d; at most %d)", path, n->n, VD_MAX_BUMPS);
+        return;
+    }
+    vd_bump bu[VD_MAX_BUMPS];
+    int bad = 0;
+    for (int i = 0; i < n->n; i++) {
+        cfg_node *bn = n->e[i].val;
+        bn->bound = 1;
+        char bp[300];
+        snprintf(bp, sizeof bp, "%s[%d]", path, i);
+        bump_in in = {NAN, 0.0, NAN, NAN, NAN};
+        int before = b->errors;
+        bind_map(b, &t_bump, bn, &in, bp, bp);
+        if (b->errors != before || bn->kind != CFG_MAP) {
+            bad = 1;
+            continue;
+        }
+        bu[i].station = in.station;
+        bu[i].offset = in.offset;
+        bu[i].length = in.length;
+        bu[i].width = in.width;
+        bu[i].height = in.height;
+    }
+    if (bad)
+        return;
+    r->n_bumps = n->n;
+    memcpy(r->bumps, bu, (size_t)n->n * sizeof bu[0]);
+}
+
 static void bind_criteria(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
                           const char *path)
 {
@@ -1237,8 +1451,25 @@ static const cfg_key driver_keys[] = {
 static const cfg_table t_driver = TABLE(driver_keys);
 
 typedef vd_road_params RP;
+/* road.start: where the centre line begins and its heading */
+static const cfg_key road_start_keys[] = {
+    {.name = "x", .kind = K_NUM, .dim = VD_DIM_LENGTH, .off = offsetof(RP, x0),
+     .range = R_CC(-1e7, 1e7)},
+    {.name = "y", .kind = K_NUM, .dim = VD_DIM_LENGTH, .off = offsetof(RP, y0),
+     .range = R_CC(-1e7, 1e7)},
+    {.name = "heading", .kind = K_NUM, .dim = VD_DIM_ANGLE, .off = offsetof(RP, heading),
+     .range = ANGLE_2PI},
+};
+static const cfg_table t_road_start = TABLE(road_start_keys);
+
 static const cfg_key road_keys[] = {
     NUM(RP, mu, VD_DIM_NONE, R_OC(0, 3)),
+    MAP("start", 0, t_road_start),
+    {.name = "centerline", .kind = K_CUSTOM, .fn = bind_centerline},
+    NUM(RP, half_width, VD_DIM_LENGTH, R_OC(0, 1e4)),
+    NUM(RP, grade, VD_DIM_NONE, R_CC(-0.5, 0.5)),
+    NUM(RP, crossfall, VD_DIM_NONE, R_CC(-0.5, 0.5)),
+    {.name = "bumps", .kind = K_CUSTOM, .fn = bind_bumps},
     {.name = "friction_zones", .kind = K_CUSTOM, .fn = bind_zones},
 };
 static const cfg_table t_road = TABLE(road_keys);

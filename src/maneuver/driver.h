@@ -15,7 +15,18 @@ typedef struct vd_man_point { /* steady-circle: one speed point's means */
     double n, delta, stw, ay, roll, beta, r, v;
 } vd_man_point;
 
+/* What a maneuver learnt in a preliminary run (sine with dwell: the
+ * steering-wheel angle of 0.3 g from the slowly increasing steer). */
+typedef struct vd_man_pre {
+    int sis_phase;     /* 1: this run is the slowly increasing steer */
+    double sis_angle;  /* from the SIS run [rad] */
+} vd_man_pre;
+
 typedef struct vd_man_state {
+    vd_man_pre pre;
+    /* sine with dwell */
+    double sis_found, sd_amp, sd_t_sign, sd_t_end, sd_peak, sd_r10, sd_r175, sd_y107, sd_y0;
+    int sd_have10, sd_have175, sd_have107;
     /* closed loop: course, driver, monitors */
     vd_course course;
     vd_driver_state drv;
@@ -64,7 +75,8 @@ typedef struct vd_man_state {
     double max_rad_err;
 } vd_man_state;
 
-void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double dt);
+void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double dt,
+                 const vd_man_pre *pre);
 /* Driver inputs for the step that starts at time t. */
 void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double t,
                    double dt, vd_vehicle_inputs *in);
@@ -74,6 +86,9 @@ int vd_man_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
 /* KPIs and verdict. */
 void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state *ms,
                    vd_result *res);
+/* Sine with dwell, SIS run: the angle found (0 when 0.3 g was not reached). */
+double vd_man_sis_angle(const vd_man_state *ms);
+
 /* Simulated time the maneuver needs at most (duration, or the sum of the
  * steady-circle points). */
 double vd_man_duration(const vd_scenario *sc);

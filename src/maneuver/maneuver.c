@@ -73,9 +73,19 @@ static int closed_loop(const vd_scenario *sc)
     }
 }
 
-void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double dt)
+void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, double dt,
+                 const vd_man_pre *pre)
 {
     memset(ms, 0, sizeof *ms);
+    if (pre)
+        ms->pre = *pre;
+    ms->sd_amp = ms->pre.sis_angle * sc->maneuver.sine_scale;
+    {
+        /* FMVSS 126: the steering amplitude is capped at 270 deg */
+        double cap = 270.0 / DEG;
+        if (ms->sd_amp > cap)
+            ms->sd_amp = cap;
+    }
     vd_course_build(sc, m->p, m->road, &ms->course);
     vd_driver_init(&sc->driver, dt, &ms->drv);
     ms->min_speed = 1e30;
@@ -188,6 +198,29 @@ void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, d
             in->throttle = ms->throttle_hold; /* ISO 7401: throttle held */
         }
         in->stw_angle = ramp(t, mp->steer_start, mp->steer_ramp, mp->steer_amplitude);
+        break;
+    case VD_MAN_SINE_DWELL:
+        if (t < mp->steer_start) {
+            in->throttle = speed_control(m, ms, mp->initial_speed, dt);
+        } else if (ms->pre.sis_phase) {
+            /* slowly increasing steer at constant speed */
+            in->throttle = speed_control(m, ms, mp->initial_speed, dt);
+            in->stw_angle = mp->sis_rate * (t - mp->steer_start);
+        } else {
+            /* FMVSS 126 sine with dwell, coasting: A sin(2 pi f t) to the
+             * third quarter, hold -A for the dwell, the last quarter back */
+            double f = mp->sine_frequency, tt = t - mp->steer_start, A = ms->sd_amp;
+            double t34 = 0.75 / f;
+            if (tt < t34)
+                in->stw_angle = A * sin(2.0 * 3.14159265358979323846 * f * tt);
+            else if (tt < t34 + mp->dwell)
+                in->stw_angle = -A;
+            else if (tt < 1.0 / f + mp->dwell)
+                in->stw_angle =
+                    A * sin(2.0 * 3.14159265358979323846 * f * (tt - mp->dwell));
+            else
+                in->stw_angle = 0.0;
+        }
         break;
     case VD_MAN_STEADY_CIRCLE: {
         int k = (int)(t / mp->hold_time);
@@ -429,6 +462,41 @@ int vd_man_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
         }
         break;
     }
+    case VD_MAN_SINE_DWELL: {
+        if (t < mp->steer_start)
+            break;
+        if (ms->pre.sis_phase) {
+            /* the steering-wheel angle at which a_y reaches 0.3 g */
+            if (fabs(o->acc_body[1]) >= 0.3 * G_ACC) {
+                ms->sis_found = in->stw_angle;
+                return 1;
+            }
+            break;
+        }
+        double f = mp->sine_frequency, tt = t - mp->steer_start;
+        double t_sign = 0.5 / f, t_end = 1.0 / f + mp->dwell;
+        double cg[3];
+        vd_model_cg(m, cg);
+        if (!ms->sd_have107 && tt <= dt)
+            ms->sd_y0 = cg[1];
+        /* the first local peak of yaw rate after the steering changes sign */
+        if (tt >= t_sign && tt <= t_end + 0.5 && fabs(s->rate[2]) > fabs(ms->sd_peak))
+            ms->sd_peak = s->rate[2];
+        if (!ms->sd_have107 && tt >= 1.07) {
+            ms->sd_have107 = 1;
+            ms->sd_y107 = cg[1] - ms->sd_y0;
+        }
+        if (!ms->sd_have10 && tt >= t_end + 1.0) {
+            ms->sd_have10 = 1;
+            ms->sd_r10 = s->rate[2];
+        }
+        if (!ms->sd_have175 && tt >= t_end + 1.75) {
+            ms->sd_have175 = 1;
+            ms->sd_r175 = s->rate[2];
+            return 1;
+        }
+        break;
+    }
     case VD_MAN_STEADY_CIRCLE: {
         int k = (int)((t - 0.5 * dt) / mp->hold_time);
         if (k >= mp->n_speeds)
@@ -571,8 +639,25 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
         kpi(res, "max_radius_error_pct", ms->max_rad_err);
         break;
     }
+    case VD_MAN_SINE_DWELL: {
+        if (ms->pre.sis_phase) {
+            kpi(res, "sis_angle_deg", ms->sis_found != 0.0 ? fabs(ms->sis_found) * DEG : NAN);
+            break;
+        }
+        double pk = fabs(ms->sd_peak);
+        kpi(res, "sis_angle_deg", ms->pre.sis_angle * DEG);
+        kpi(res, "sine_amplitude_deg", ms->sd_amp * DEG);
+        kpi(res, "yaw_rate_peak_dps", pk * DEG);
+        /* the ratios keep the sign relative to the peak: a car that keeps
+         * yawing the same way has a positive ratio */
+        double sgn = ms->sd_peak < 0 ? -1.0 : 1.0;
+        kpi(res, "yaw_ratio_1s_pct", ms->sd_have10 && pk > 0 ? 100.0 * sgn * ms->sd_r10 / pk : NAN);
+        kpi(res, "yaw_ratio_175s_pct",
+            ms->sd_have175 && pk > 0 ? 100.0 * sgn * ms->sd_r175 / pk : NAN);
+        kpi(res, "lateral_displacement_m", ms->sd_have107 ? fabs(ms->sd_y107) : NAN);
+        break;
+    }
     case VD_MAN_OPEN_LOOP:
-    case VD_MAN_SINE_DWELL:
     case VD_MAN_BRAKING_TURN:
         break;
     case VD_MAN_SLALOM:
@@ -658,4 +743,9 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
             res->verdict = VD_FAIL;
         }
     }
+}
+
+double vd_man_sis_angle(const vd_man_state *ms)
+{
+    return fabs(ms->sis_found);
 }

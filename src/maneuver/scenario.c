@@ -90,6 +90,9 @@ static const char *const step_kpis[] = {
     "speed_kmh", "yaw_rate_ss_dps", "ay_ss_mps2", "yaw_rate_gain_per_s", "response_time_s",
     "peak_response_time_s", "yaw_overshoot_pct", "sideslip_ss_deg", "roll_ss_deg",
     "roll_gradient_deg_per_g", "understeer_gradient_deg_per_g"};
+static const char *const sine_kpis[] = {"sis_angle_deg", "sine_amplitude_deg", "yaw_rate_peak_dps",
+                                        "yaw_ratio_1s_pct", "yaw_ratio_175s_pct",
+                                        "lateral_displacement_m"};
 static const char *const course_kpis[] = {"cone_hits", "max_path_error_m", "entry_speed_kmh",
                                           "min_speed_kmh"};
 static const char *const circle_kpis[] = {
@@ -112,7 +115,7 @@ int vd_maneuver_kpi_names(vd_maneuver_type t, const char **names, int max)
     case VD_MAN_ISO3888_1:
     case VD_MAN_ISO3888_2:
     case VD_MAN_PATH: ADD(course_kpis); break;
-    case VD_MAN_SINE_DWELL:
+    case VD_MAN_SINE_DWELL: ADD(sine_kpis); break;
     case VD_MAN_BRAKING_TURN:
     case VD_MAN_OPEN_LOOP: break;
     }

@@ -123,8 +123,11 @@ static double cpu_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_run_options *opt,
-                 vd_result *res, vd_error *err)
+/* One simulation; pre carries what a preliminary run found; sis_out (if
+ * not NULL) receives the SIS angle of a sine-with-dwell preliminary run. */
+static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
+                          const vd_run_options *opt, vd_result *res, vd_error *err,
+                          const vd_man_pre *pre, double *sis_out)
 {
     memset(res, 0, sizeof *res);
     double dt = opt && opt->dt > 0 ? opt->dt : sc->simulation.dt;
@@ -153,7 +156,7 @@ vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_r
         snprintf(res->fail_state, sizeof res->fail_state, "%s", err ? err->msg : "");
         goto cleanup;
     }
-    vd_man_init(sc, m, ms, dt);
+    vd_man_init(sc, m, ms, dt, pre);
     /* the trace's columns: the scenario's list, else the default set */
     int cols[NSIG], ncol = 0;
     if (sc->simulation.n_signals > 0) {
@@ -219,6 +222,8 @@ vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_r
     res->steps = k - 1;
     res->sim_time_s = m->s.t;
     vd_man_finish(sc, m, ms, res);
+    if (sis_out)
+        *sis_out = vd_man_sis_angle(ms);
     /* CPU time of the loop: model, driver, monitors and the trace rows
      * (formatting and compression); the file's commit (final flush, fsync,
      * rename) is storage, not simulation, and is left out */
@@ -234,5 +239,37 @@ cleanup:
         vd_trace_abort(tr);
     free(ms);
     free(m);
+    return st;
+}
+
+vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_run_options *opt,
+                 vd_result *res, vd_error *err)
+{
+    if (sc->maneuver.type != VD_MAN_SINE_DWELL)
+        return run_once(sc, veh, opt, res, err, NULL, NULL);
+    /* FMVSS 126: first the slowly increasing steer finds the steering-wheel
+     * angle of 0.3 g (no trace), then the sine with dwell runs with
+     * sine_scale times that angle */
+    vd_run_options quiet = {0};
+    if (opt) {
+        quiet = *opt;
+        quiet.trace_path = NULL;
+    }
+    vd_man_pre pre = {1, 0.0};
+    double sis = 0.0;
+    vd_status st = run_once(sc, veh, &quiet, res, err, &pre, &sis);
+    if (st != VD_OK)
+        return st;
+    double cpu = res->cpu_time_s;
+    if (!(sis > 0.0)) {
+        res->verdict = VD_FAIL;
+        snprintf(res->reason, sizeof res->reason,
+                 "slowly increasing steer never reached 0.3 g lateral acceleration");
+        return VD_OK;
+    }
+    pre.sis_phase = 0;
+    pre.sis_angle = sis;
+    st = run_once(sc, veh, opt, res, err, &pre, NULL);
+    res->cpu_time_s += cpu;
     return st;
 }
