@@ -8,25 +8,27 @@
 
 #include "vdtest/scenario.h"
 
-#define VD_ROAD_MAX_KNOTS 512 /* exact poses inside clothoids, for all segments together */
+#define VD_ROAD_MAX_KNOTS 1024 /* piece ends inside arcs and clothoids, all segments together */
 
 /* Derived data of one segment, precomputed by vd_road_init (road.c) and
  * read-only afterwards; [n] holds the end pose's cos/sin. */
 typedef struct vd_road_seg {
     int kind;          /* evaluation: 0 line, 1 arc (closed form), 2 clothoid (series from knots) */
-    int knot0, nknot;  /* clothoid: knots knot0 .. knot0 + nknot - 1 (start .. end), dstep apart */
-    double dstep;      /* [m] */
+    int knot0, nknot;  /* arc, clothoid: knots knot0 .. knot0 + nknot - 1 (start .. end) */
+    double dstep;      /* knot spacing [m] */
     double len;        /* [m] */
     double c, sn;      /* cos, sin of the start heading h0 */
     double k0, dk;     /* curvature at the start [1/m] and its rate along s [1/m^2] */
     double cx, cy;     /* arc: centre of curvature [m] */
     double bx, by, br; /* a circle containing the segment [m] */
-    double selfok;     /* a foot on this segment nearer than this is its nearest point [m] */
-    double clear;      /* ... and the nearest point of the whole centre line [m] */
+    double clear;      /* line: a foot nearer than this is the nearest point of the whole line [m] */
 } vd_road_seg;
 
+/* Exact pose at a piece end; clear as for vd_road_seg, for the piece that
+ * starts here. */
 typedef struct vd_road_knot {
     double x, y, h, c, sn; /* position [m], heading [rad], its cos and sin */
+    double clear;          /* [m] */
 } vd_road_knot;
 
 typedef struct vd_road {

@@ -27,6 +27,10 @@ typedef struct vd_man_state {
     /* sine with dwell */
     double sis_found, sd_amp, sd_t_sign, sd_t_end, sd_peak, sd_r10, sd_r175, sd_y107, sd_y0;
     int sd_have10, sd_have175, sd_have107;
+    /* braking in a turn */
+    int bt_started, bt_done;
+    double bt_t0, bt_r0, bt_ay0, bt_beta0, bt_v0, bt_r1, bt_ay1, bt_beta1, bt_v1, bt_cx, bt_cy,
+        bt_dev;
     /* closed loop: course, driver, monitors */
     vd_course course;
     vd_driver_state drv;

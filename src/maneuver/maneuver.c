@@ -151,6 +151,19 @@ static void closed_loop_inputs(const vd_scenario *sc, const vd_model *m, vd_man_
     vd_driver_step(dp, m->road, m, &tg, dt, &ms->drv, in);
 }
 
+/* Hold the path curvature 1/R: feed-forward L/R plus PI on the curvature
+ * error (yaw rate / speed), as a steering robot on a circle does. */
+static double curvature_control(const vd_model *m, vd_man_state *ms, double radius, double dt)
+{
+    const vd_vehicle_params *p = m->p;
+    double v = speed_of(m) > 1.0 ? speed_of(m) : 1.0;
+    double kappa = m->s.rate[2] / v;
+    double e = 1.0 / radius - kappa;
+    double L = p->wheelbase, i = p->steering.ratio;
+    ms->i_curv += e * dt;
+    return i * (L / radius + L * (1.0 * e + 2.0 * ms->i_curv));
+}
+
 static double ramp(double t, double t0, double dur, double amp)
 {
     if (t <= t0)
@@ -232,15 +245,24 @@ void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, d
         double frac = clamp(tk / (0.4 * mp->hold_time), 0.0, 1.0);
         double vset = v0 + (v1 - v0) * frac;
         in->throttle = speed_control(m, ms, vset, dt);
-        /* hold the path curvature 1/R: feed-forward L/R plus PI on the error */
-        double v = speed_of(m) > 1.0 ? speed_of(m) : 1.0;
-        double kappa = m->s.rate[2] / v;
-        double e = 1.0 / mp->radius - kappa;
-        double L = p->wheelbase, i = p->steering.ratio;
-        ms->i_curv += e * dt;
-        in->stw_angle = i * (L / mp->radius + L * (1.0 * e + 2.0 * ms->i_curv));
+        in->stw_angle = curvature_control(m, ms, mp->radius, dt);
         break;
     }
+    case VD_MAN_BRAKING_TURN:
+        if (t < mp->brake_start) {
+            /* ISO 7975: steady state on the circle at the initial speed */
+            in->throttle = speed_control(m, ms, mp->initial_speed, dt);
+            in->stw_angle = curvature_control(m, ms, mp->radius, dt);
+            ms->throttle_hold = in->stw_angle;
+        } else {
+            /* steering wheel fixed, throttle released, brake step to the
+             * pedal that gives brake_decel on a level road (torque
+             * brake_decel m r over max_torque), within brake_ramp */
+            in->stw_angle = ms->throttle_hold;
+            double pedal = mp->brake_decel * p->mass * m->g.r_static[0] / p->brakes.max_torque;
+            in->brake_pedal = ramp(t, mp->brake_start, mp->brake_ramp, clamp(pedal, 0.0, 1.0));
+        }
+        break;
     default:
     case VD_MAN_OPEN_LOOP:
         if (mp->throttle_table.n > 0)
@@ -497,6 +519,34 @@ int vd_man_observe(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,
         }
         break;
     }
+    case VD_MAN_BRAKING_TURN: {
+        double cg[3];
+        vd_model_cg(m, cg);
+        if (!ms->bt_started && in->brake_pedal > 0.0) {
+            /* t0: the state the ratios refer to; the unbraked reference
+             * path is the circle the car was on */
+            ms->bt_started = 1;
+            ms->bt_t0 = t - dt;
+            ms->bt_r0 = s->rate[2];
+            ms->bt_ay0 = o->acc_body[1];
+            ms->bt_beta0 = o->sideslip;
+            ms->bt_v0 = v;
+            double psi = s->ang[2] + o->sideslip; /* the direction of travel */
+            ms->bt_cx = cg[0] - mp->radius * sin(psi);
+            ms->bt_cy = cg[1] + mp->radius * cos(psi);
+        }
+        if (ms->bt_started && !ms->bt_done && t >= ms->bt_t0 + 1.0) {
+            ms->bt_done = 1;
+            ms->bt_r1 = s->rate[2];
+            ms->bt_ay1 = o->acc_body[1];
+            ms->bt_beta1 = o->sideslip;
+            ms->bt_v1 = v;
+            ms->bt_dev = mp->radius - hypot(cg[0] - ms->bt_cx, cg[1] - ms->bt_cy);
+        }
+        if (ms->bt_done && t >= ms->bt_t0 + 2.0)
+            return 1;
+        break;
+    }
     case VD_MAN_STEADY_CIRCLE: {
         int k = (int)((t - 0.5 * dt) / mp->hold_time);
         if (k >= mp->n_speeds)
@@ -657,8 +707,18 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
         kpi(res, "lateral_displacement_m", ms->sd_have107 ? fabs(ms->sd_y107) : NAN);
         break;
     }
+    case VD_MAN_BRAKING_TURN: {
+        int ok = ms->bt_done;
+        kpi(res, "ay_initial_mps2", ms->bt_started ? ms->bt_ay0 : NAN);
+        kpi(res, "speed_initial_kmh", ms->bt_started ? ms->bt_v0 * KMH : NAN);
+        kpi(res, "decel_mean_mps2", ok ? (ms->bt_v0 - ms->bt_v1) / 1.0 : NAN);
+        kpi(res, "yaw_rate_ratio", ok && ms->bt_r0 != 0 ? ms->bt_r1 / ms->bt_r0 : NAN);
+        kpi(res, "ay_ratio", ok && ms->bt_ay0 != 0 ? ms->bt_ay1 / ms->bt_ay0 : NAN);
+        kpi(res, "sideslip_change_deg", ok ? (ms->bt_beta1 - ms->bt_beta0) * DEG : NAN);
+        kpi(res, "path_deviation_m", ok ? ms->bt_dev : NAN);
+        break;
+    }
     case VD_MAN_OPEN_LOOP:
-    case VD_MAN_BRAKING_TURN:
         break;
     case VD_MAN_SLALOM:
     case VD_MAN_ISO3888_1:

@@ -93,6 +93,9 @@ static const char *const step_kpis[] = {
 static const char *const sine_kpis[] = {"sis_angle_deg", "sine_amplitude_deg", "yaw_rate_peak_dps",
                                         "yaw_ratio_1s_pct", "yaw_ratio_175s_pct",
                                         "lateral_displacement_m"};
+static const char *const bit_kpis[] = {"ay_initial_mps2", "speed_initial_kmh", "decel_mean_mps2",
+                                       "yaw_rate_ratio", "ay_ratio", "sideslip_change_deg",
+                                       "path_deviation_m"};
 static const char *const course_kpis[] = {"cone_hits", "max_path_error_m", "entry_speed_kmh",
                                           "min_speed_kmh"};
 static const char *const circle_kpis[] = {
@@ -116,7 +119,7 @@ int vd_maneuver_kpi_names(vd_maneuver_type t, const char **names, int max)
     case VD_MAN_ISO3888_2:
     case VD_MAN_PATH: ADD(course_kpis); break;
     case VD_MAN_SINE_DWELL: ADD(sine_kpis); break;
-    case VD_MAN_BRAKING_TURN:
+    case VD_MAN_BRAKING_TURN: ADD(bit_kpis); break;
     case VD_MAN_OPEN_LOOP: break;
     }
     ADD(common_kpis);
