@@ -113,9 +113,13 @@ void vd_course_build(const vd_scenario *sc, const vd_vehicle_params *veh, const 
         add_lane(c, a, b, 0.0, w1, mp->cone_radius);
         add_lane(c, c3, d3, r3, w3, mp->cone_radius);
         add_lane(c, e5, f5, r5, w5, mp->cone_radius);
-        add_hold(c, -1e9, b - 2.0, 0.0);
-        add_hold(c, c3 + 2.0, d3 - 1.0, r3);
-        add_hold(c, e5 + 3.0, 1e9, r5);
+        /* the set point swerves from lane 1's right half to the avoidance
+         * lane's centre, starting 3 m before lane 1 ends and arriving 4.5 m
+         * into lane 3 (the corners just clear the gates at a car's yaw
+         * angle of ~4 deg), then back to lane 5's centre */
+        add_hold(c, -1e9, b - 3.0, -0.1);
+        add_hold(c, c3 + 4.5, d3 - 3.5, r3);
+        add_hold(c, e5 + 5.0, 1e9, r5);
         c->s_begin = a;
         c->s_end = f5;
         break;

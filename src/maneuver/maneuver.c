@@ -776,6 +776,8 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
     }
     for (int c = 0; c < sc->n_criteria; c++) {
         const vd_criterion *cr = &sc->criteria[c];
+        if (strcmp(cr->kpi, "max_pass_speed_kmh") == 0)
+            continue; /* the entry-speed procedure judges it (sim/run.c) */
         double v = NAN;
         int found = 0;
         for (int k = 0; k < res->n_kpis; k++)

@@ -114,9 +114,13 @@ int vd_maneuver_kpi_names(vd_maneuver_type t, const char **names, int max)
     case VD_MAN_BRAKING: ADD(braking_kpis); break;
     case VD_MAN_STEP_STEER: ADD(step_kpis); break;
     case VD_MAN_STEADY_CIRCLE: ADD(circle_kpis); break;
+    case VD_MAN_ISO3888_2:
+        ADD(course_kpis);
+        if (n < max)
+            names[n++] = "max_pass_speed_kmh";
+        break;
     case VD_MAN_SLALOM:
     case VD_MAN_ISO3888_1:
-    case VD_MAN_ISO3888_2:
     case VD_MAN_PATH: ADD(course_kpis); break;
     case VD_MAN_SINE_DWELL: ADD(sine_kpis); break;
     case VD_MAN_BRAKING_TURN: ADD(bit_kpis); break;

@@ -242,9 +242,69 @@ cleanup:
     return st;
 }
 
+/* ISO 3888-2 entry-speed procedure: the course at each of maneuver.speeds
+ * (no trace), the highest entry speed without a cone hit; the traced run
+ * at that speed (at the lowest speed when none passes). */
+static vd_status entry_speed_search(const vd_scenario *sc, const vd_vehicle_params *veh,
+                                    const vd_run_options *opt, vd_result *res, vd_error *err)
+{
+    vd_scenario *s2 = malloc(sizeof *s2);
+    if (!s2)
+        return vd_error_set(err, VD_ERR_INTERNAL, NULL, 0, 0, "out of memory");
+    *s2 = *sc;
+    vd_run_options quiet = {0};
+    if (opt) {
+        quiet = *opt;
+        quiet.trace_path = NULL;
+    }
+    double best = -1.0, cpu = 0.0;
+    int tried = 0;
+    vd_status st = VD_OK;
+    for (int i = 0; i < sc->maneuver.n_speeds; i++) {
+        s2->maneuver.initial_speed = sc->maneuver.speeds[i];
+        s2->n_criteria = 0;
+        st = run_once(s2, veh, &quiet, res, err, NULL, NULL);
+        if (st != VD_OK)
+            goto done;
+        cpu += res->cpu_time_s;
+        tried++;
+        if (res->verdict == VD_PASS && sc->maneuver.speeds[i] > best)
+            best = sc->maneuver.speeds[i];
+    }
+    s2->n_criteria = sc->n_criteria;
+    s2->maneuver.initial_speed = best > 0 ? best : sc->maneuver.speeds[0];
+    st = run_once(s2, veh, opt, res, err, NULL, NULL);
+    res->cpu_time_s += cpu;
+    if (st == VD_OK && res->n_kpis < VD_MAX_KPIS) {
+        /* the procedure's result joins the KPIs (and its criterion) */
+        vd_kpi *k = &res->kpis[res->n_kpis++];
+        snprintf(k->name, sizeof k->name, "max_pass_speed_kmh");
+        k->value = best > 0 ? best * 3.6 : NAN;
+        for (int c = 0; c < sc->n_criteria; c++) {
+            const vd_criterion *cr = &sc->criteria[c];
+            if (strcmp(cr->kpi, "max_pass_speed_kmh") != 0)
+                continue;
+            if (!(best > 0) || (cr->has_min && k->value < cr->min) ||
+                (cr->has_max && k->value > cr->max)) {
+                size_t len = strlen(res->reason);
+                snprintf(res->reason + len, sizeof res->reason - len,
+                         "%smax_pass_speed_kmh %.4g outside [%g, %g] (%d speeds tried)",
+                         len ? "; " : "", k->value, cr->has_min ? cr->min : -INFINITY,
+                         cr->has_max ? cr->max : INFINITY, tried);
+                res->verdict = VD_FAIL;
+            }
+        }
+    }
+done:
+    free(s2);
+    return st;
+}
+
 vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_run_options *opt,
                  vd_result *res, vd_error *err)
 {
+    if (sc->maneuver.type == VD_MAN_ISO3888_2 && sc->maneuver.n_speeds > 0)
+        return entry_speed_search(sc, veh, opt, res, err);
     if (sc->maneuver.type != VD_MAN_SINE_DWELL)
         return run_once(sc, veh, opt, res, err, NULL, NULL);
     /* FMVSS 126: first the slowly increasing steer finds the steering-wheel

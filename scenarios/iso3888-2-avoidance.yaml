@@ -1,0 +1,27 @@
+# ISO 3888-2 obstacle avoidance ("moose test"): sections 12 m (lane
+# 1.1 w + 0.25) / 13.5 m / 11 m (lane w + 1, its right edge 1 m left of
+# lane 1's left edge) / 12.5 m / 12 m (lane 1.3 w + 0.25, at least 3 m, right
+# edge in line with lane 1's) (REFERENCE.md s.3, to verify against the
+# standard). The car enters coasting (throttle released at the entry gate);
+# the entry-speed procedure runs the course at each speed listed and reports
+# the highest entry speed without a cone hit (max_pass_speed_kmh); the trace
+# is the run at that speed.
+name: iso3888-2-avoidance
+description: ISO 3888-2 obstacle avoidance, coasting, entry speeds 40-70 km/h, Volvo S40 class sedan
+vehicle: ../vehicles/sedan-1600.yaml
+maneuver:
+  type: iso3888-2
+  start_station: 60 m
+  speeds: [40 km/h, 44 km/h, 48 km/h, 52 km/h, 56 km/h, 60 km/h, 64 km/h, 68 km/h]
+driver:
+  mode: vedyna
+  throttle: coast
+road:
+  mu: 1.0
+simulation:
+  dt: 1 ms
+  duration: 15 s
+  output_rate: 100 Hz
+  format: csv.gz
+criteria:
+  max_pass_speed_kmh: {min: 40}
