@@ -35,6 +35,8 @@ typedef struct vd_driver_state {
     int started;
     double s_d;        /* set-point station [m] */
     double stw, throttle, brake; /* last commands (after limits) */
+    double stw_raw;    /* last steering-wheel angle before the rack-lag lead */
+    int have_raw;
     int hint;          /* road segment hint */
     int n_delay, head; /* delay line of commands */
     double buf[VD_DRIVER_DELAY_MAX][3];

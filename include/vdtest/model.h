@@ -81,6 +81,8 @@ typedef struct vd_vehicle_out {
  * degressive Y = Fz (a + b Fz), linear Y = c + d Fz. */
 typedef struct vd_tire_coef {
     double da[6], db[6]; /* dFx0, FxM, FxS, dFy0, FyM, FyS */
+    double fzcap[6];     /* load of the parabola's vertex: above it the law is held
+                          * at its maximum (the parabola would fall to zero) */
     double lc[7], ld[7]; /* sxM, sxS, syM, syS, (n/L)0, sy0, syE */
     double mu_nom;
     double len_per_sqrt_fz; /* contact length / sqrt(Fn) */

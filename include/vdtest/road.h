@@ -16,6 +16,7 @@ typedef struct vd_road_seg {
     int kind;          /* evaluation: 0 line, 1 arc (closed form), 2 clothoid (series from knots) */
     int knot0, nknot;  /* arc, clothoid: knots knot0 .. knot0 + nknot - 1 (start .. end) */
     double dstep;      /* knot spacing [m] */
+    double idstep;     /* 1 / dstep [1/m] */
     double len;        /* [m] */
     double c, sn;      /* cos, sin of the start heading h0 */
     double k0, dk;     /* curvature at the start [1/m] and its rate along s [1/m^2] */
@@ -47,7 +48,9 @@ typedef struct vd_road {
 } vd_road;
 
 /* Precompute the segment start poses (exact: Fresnel-type integrals by
- * quadrature to well below a millimetre). */
+ * quadrature to well below a millimetre). p may be NULL: a flat straight
+ * road along +X from the origin, mu 1. p must outlive r (r->p points to
+ * it). No allocation; a few ms at most (64 segments, all knots used). */
 void vd_road_init(vd_road *r, const vd_road_params *p);
 
 /* Track system -> inertial: the point at station s, offset off (+ left),

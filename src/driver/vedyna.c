@@ -12,6 +12,11 @@ static double clamp(double x, double lo, double hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
+static double uu_signed(double u)
+{
+    return fabs(u) > 1.0 ? u : (u >= 0 ? 1.0 : -1.0);
+}
+
 static double rate_limit(double prev, double want, double rate, double dt)
 {
     double d = rate * dt;
@@ -22,7 +27,7 @@ void vd_driver_init(const vd_driver_params *dp, double dt, vd_driver_state *ds)
 {
     memset(ds, 0, sizeof *ds);
     int n = (int)lround(dp->delay / dt);
-    ds->n_delay = n < 0 ? 0 : (n >= VD_DRIVER_DELAY_MAX ? VD_DRIVER_DELAY_MAX - 1 : n);
+    ds->n_delay = n < 0 ? 0 : (n > VD_DRIVER_DELAY_MAX ? VD_DRIVER_DELAY_MAX : n);
 }
 
 /* Engine torque for a wanted shaft force, through gear, final drive,
@@ -95,9 +100,11 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
     /* The yaw motion is the zero dynamics of CG position control: for a car
      * it is a lightly damped mode (zeta ~ L C_r b / (2 sqrt(L C_r I) u),
      * 0.35 at 80 km/h) that limit handling and the column lag make worse.
-     * A yaw-rate term towards the path's yaw rate damps it; its lateral
-     * side effect is corrected by the position loop. */
-    double r_ref = sdot * (kappa + tg->ddr);
+     * It shows as a sideslip rate, r - a_y/u: a yaw-rate term towards a_y/u
+     * (the yaw rate of a car whose heading follows its path) damps it and
+     * vanishes whenever the car's heading follows its CG path, so it does
+     * not alter the designed lateral error dynamics. */
+    double r_ref = o->acc_body[1] / uu_signed(u);
     fyf += dp->yaw_damping * p->inertia.yaw / m->g.r_wheel[0][0] * (r_ref - rr);
     /* front slip (tan of the slip angle) for that force at the front loads
      * and friction, saturated at the tires' peak */
@@ -132,6 +139,15 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
             brk = clamp(-fx * m->g.r_static[0] / p->brakes.max_torque, 0.0, 1.0);
         }
     }
+    /* the rack follows the steering wheel with a first-order lag (its time
+     * constant is the car's, known to this driver): lead it by tau d/dt */
+    {
+        double raw = stw;
+        if (ds->have_raw)
+            stw += p->steering.time_constant * (raw - ds->stw_raw) / dt;
+        ds->stw_raw = raw;
+        ds->have_raw = 1;
+    }
     /* a driver's limits */
     stw = clamp(stw, -dp->max_stw_angle, dp->max_stw_angle);
     stw = rate_limit(ds->stw, stw, dp->max_stw_rate, dt);
@@ -142,7 +158,8 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
     ds->brake = brk;
     /* transport delay */
     if (ds->n_delay > 0) {
-        int n = ds->n_delay + 1;
+        /* a ring of n_delay slots: what goes in now comes out n_delay steps later */
+        int n = ds->n_delay;
         double *slot = ds->buf[ds->head];
         double out_stw = slot[0], out_thr = slot[1], out_brk = slot[2];
         slot[0] = stw;

@@ -288,9 +288,13 @@ static int rollover_check(const vd_scenario *sc, const vd_model *m, vd_man_state
     const vd_vehicle_out *o = &m->out;
     int left = o->w[VD_FL].fz <= 0.0 && o->w[VD_RL].fz <= 0.0;
     int right = o->w[VD_FR].fz <= 0.0 && o->w[VD_RR].fz <= 0.0;
-    if (!left && !right)
+    if (!left && !right && fabs(m->s.ang[0]) <= sc->max_roll)
         return 0;
-    ms->lift_time += dt;
+    if (!left && !right)
+        left = m->s.ang[0] > 0.0 ? 0 : 1, right = !left;
+    if ((o->w[VD_FL].fz <= 0.0 && o->w[VD_RL].fz <= 0.0) ||
+        (o->w[VD_FR].fz <= 0.0 && o->w[VD_RR].fz <= 0.0))
+        ms->lift_time += dt;
     double cg[3];
     vd_model_cg(m, cg);
     double psi = m->s.ang[2], nx = -sin(psi), ny = cos(psi); /* car's left */

@@ -46,7 +46,7 @@ void vd_scenario_defaults(vd_scenario *s)
     d->zeta_lat = 1.0;
     d->omega_lon = 1.0;
     d->zeta_lon = 1.0;
-    d->yaw_damping = 4.0; /* zero-dynamics damping 0.35 -> ~0.55 at 80 km/h (vedyna.c) */
+    d->yaw_damping = 3.0; /* zero-dynamics damping 0.35 -> ~0.5 at 80 km/h (vedyna.c) */
     d->max_stw_angle = 720.0 * 3.14159265358979323846 / 180.0;
     d->max_stw_rate = 1000.0 * 3.14159265358979323846 / 180.0;
     d->max_pedal_rate = 10.0;

@@ -12,22 +12,25 @@
  * recurrence (n + 1) y[n+1] = i (a y[n] + 2 b y[n-1]); summed it is the
  * tangent, integrated term by term the position. The knots are spaced so
  * that the phase varies by less than KNOT_PHASE within half a spacing,
- * where 10-14 terms reach 1e-18; no trig in the series. Longer stretches
- * (init, or a road with more clothoid than VD_ROAD_MAX_KNOTS covers) are
- * marched in chunks of at most SERIES_MAX rad.
+ * where about 10 terms reach 1e-16; no trig in the series. Longer
+ * stretches (init, or a road with more clothoid than VD_ROAD_MAX_KNOTS
+ * covers) are marched in chunks of at most CHUNK rad.
  *
  * Projection (x, y) -> (s, r). From the hinted segment: lines in closed
  * form, arcs by the angle around their centre, clothoids by Newton on the
- * tangent condition g(u) = (P - C(u)).T(u) = 0 inside a bracket
- * (g >= 0 at the start, <= 0 at the end; bisection when a step leaves it).
- * A segment whose bracket fails says "before" or "after" and the walk moves
- * on (turning back at a joint means the joint is the foot); before the
- * first and after the last segment the line goes on straight. The answer is
- * the nearest point of the whole centre line when its distance is below the
- * segment's clearance (from init: the turning and curvature of the segment
- * and its neighbours, the separation of bounding circles of the others);
- * otherwise every segment whose circle comes nearer is searched (the
- * "scan"). A moving point costs one segment: O(1), no allocation.
+ * tangent condition g(u) = (P - C(u)).T(u) = 0 in the bracket between two
+ * knots where g changes sign (g >= 0 before, <= 0 after), from the foot on
+ * the osculating circle at the nearer knot: one series evaluation and a
+ * Taylor step usually end it. A segment without a sign change says "before"
+ * or "after" and the walk moves on (turning back at a joint means the joint
+ * is the foot); before the first and after the last segment the line goes
+ * on straight. The answer is the nearest point of the whole centre line when
+ * its distance is below the clearance of its piece (init_clearance: the
+ * turning and curvature of the pieces around it, the distance to all
+ * others); otherwise every segment whose bounding circle comes nearer is
+ * searched (the "scan"), so a far or wrong hint, a hairpin or a loop still
+ * give the nearest point. A moving point costs one segment: O(1), no
+ * allocation, no I/O.
  *
  * Surface. z = grade s + crossfall r + bumps (raised cosine in s and r).
  * dP/ds = T (1 - kappa r), dP/dr = N, so the inertial gradient is
@@ -44,10 +47,12 @@
 #define K_CLO 2
 #define ARC_MIN_K 1e-6   /* |kappa| below: an arc is evaluated as a clothoid (no far centre) */
 #define KNOT_PHASE 0.2   /* bound of |a d| + |2 b d^2| at half a knot spacing [rad] */
+#define ARC_PIECE 0.25   /* turning of an arc's pieces (for the clearances) [rad] */
 #define SERIES_MAX 0.6   /* beyond: march in chunks of at most CHUNK */
 #define CHUNK 0.5
 #define NEWTON_TOL 1e-10 /* station step at convergence [m] */
 #define NEWTON_MAX 60
+#define TOL_FINE 1e-16  /* series: two terms in a row below this (|E| = 1) */
 #define BIG 1e150        /* "no bound": squares stay finite */
 
 enum { IN = 0, BEFORE = -1, AFTER = 1 };
@@ -75,17 +80,18 @@ static const double inv_n[SERIES_TERMS + 2] = {
 
 /* F = integral_0^d exp(i (a t + b t^2)) dt and E = exp(i (a d + b d^2)) for
  * |a d| + |2 b d^2| <= SERIES_MAX. Y[n] = y[n] d^n: Y[0] = 1, Y[1] = i A,
- * (n + 1) Y[n+1] = i (A Y[n] + B Y[n-1]) with A = a d, B = 2 b d^2;
- * E = sum Y[n], F = d sum Y[n] / (n + 1). */
-static void series(double a, double b, double d, double *fr, double *fi, double *er,
-                   double *ei)
+ * Y[n+1] = i (A Y[n] + B Y[n-1]) / (n + 1) with A = a d, B = 2 b d^2;
+ * E = sum Y[n], F = d sum Y[n] / (n + 1). Stops when two terms in a row
+ * are below tol (relative to |E| = 1). */
+static void series(double a, double b, double d, double tol, double *fr, double *fi,
+                   double *er, double *ei)
 {
     double A = a * d, B = 2.0 * b * d * d;
     double pr = 1.0, pi = 0.0, cr = 0.0, ci = A;
     double sr = 1.0, si = A, ir = 1.0, ii = 0.5 * A;
     for (int n = 1; n < SERIES_TERMS; n++) {
-        double tr = A * cr + B * pr, ti = A * ci + B * pi;
-        double nr = -ti * inv_n[n + 1], ni = tr * inv_n[n + 1];
+        double an = A * inv_n[n + 1], bn = B * inv_n[n + 1]; /* off the dependency chain */
+        double nr = -(an * ci + bn * pi), ni = an * cr + bn * pr;
         sr += nr;
         si += ni;
         ir += nr * inv_n[n + 2];
@@ -94,7 +100,7 @@ static void series(double a, double b, double d, double *fr, double *fi, double 
         pi = ci;
         cr = nr;
         ci = ni;
-        if (fabs(cr) + fabs(ci) + fabs(pr) + fabs(pi) < 1e-18)
+        if (fabs(cr) + fabs(ci) + fabs(pr) + fabs(pi) < tol)
             break;
     }
     *er = sr;
@@ -105,12 +111,12 @@ static void series(double a, double b, double d, double *fr, double *fi, double 
 
 /* The same for any d: chunks of at most CHUNK rad, each started from the
  * exact phase (cos/sin) so nothing drifts. */
-static void clo_int(double a, double b, double d, double *fr, double *fi, double *er,
-                    double *ei)
+static void clo_int(double a, double b, double d, double tol, double *fr, double *fi,
+                    double *er, double *ei)
 {
     double w = (fabs(a) + 2.0 * fabs(b * d)) * fabs(d) + 2.0 * fabs(b) * d * d;
     if (!(w > SERIES_MAX)) {
-        series(a, b, d, fr, fi, er, ei);
+        series(a, b, d, tol, fr, fi, er, ei);
         return;
     }
     double qd = ceil(w / CHUNK);
@@ -119,7 +125,7 @@ static void clo_int(double a, double b, double d, double *fr, double *fi, double
     for (long j = 0; j < q; j++) {
         double t = (double)j * h, ph = t * (a + b * t);
         double c = cos(ph), s = sin(ph), f1, f2, e1, e2;
-        series(a + 2.0 * b * t, b, h, &f1, &f2, &e1, &e2);
+        series(a + 2.0 * b * t, b, h, TOL_FINE, &f1, &f2, &e1, &e2);
         Fr += c * f1 - s * f2;
         Fi += s * f1 + c * f2;
     }
@@ -137,18 +143,18 @@ static double knot_u(const vd_road_seg *g, int j)
 }
 
 /* Clothoid segment i at local station u (clamped to the segment). */
-static void clo_eval(const vd_road *r, int i, double u, double *x, double *y, double *c,
-                     double *sn)
+static void clo_eval(const vd_road *r, int i, double u, double tol, double *x, double *y,
+                     double *c, double *sn)
 {
     const vd_road_seg *g = &r->seg[i];
     double uc = u >= 0.0 ? (u <= g->len ? u : g->len) : 0.0; /* NaN -> 0 */
-    int j = (int)(uc / g->dstep + 0.5);
+    int j = (int)(uc * g->idstep + 0.5);
     if (j > g->nknot - 1)
         j = g->nknot - 1;
     double uj = knot_u(g, j), d = u - uj;
     const vd_road_knot *k = &r->knot[g->knot0 + j];
     double fr, fi, er, ei;
-    clo_int(g->k0 + g->dk * uj, 0.5 * g->dk, d, &fr, &fi, &er, &ei);
+    clo_int(g->k0 + g->dk * uj, 0.5 * g->dk, d, tol, &fr, &fi, &er, &ei);
     *x = k->x + k->c * fr - k->sn * fi;
     *y = k->y + k->sn * fr + k->c * fi;
     *c = k->c * er - k->sn * ei;
@@ -181,7 +187,7 @@ static void seg_eval(const vd_road *r, int i, double u, double *x, double *y, do
         return;
     }
     default:
-        clo_eval(r, i, u, x, y, c, sn);
+        clo_eval(r, i, u, TOL_FINE, x, y, c, sn);
         *k = g->k0 + g->dk * u;
         return;
     }
@@ -213,32 +219,68 @@ static void seg_end_foot(const vd_road *r, int i, int end, double px, double py,
 }
 
 /* ---- projection onto one segment ------------------------------------------------ */
-/* Newton on g(u) = (P - C).T in [lo, hi], g(lo) >= 0 >= g(hi). */
-static void clo_root(const vd_road *r, int i, double px, double py, double lo, double hi,
-                     double glo, double ghi, foot *f)
+/* First guess of the foot from knot kn (curvature k, rate dk): the foot on
+ * the osculating circle, atan(k t) / k by its series (|k t| is small within
+ * a piece), moved by the clothoid's turning: g gains dk d^2 / 2 times the
+ * offset r ~ eta - k xi^2 / 2, so the root moves by about
+ * dk d^2 r / (2 (1 - k eta)). */
+static double circle_guess(const vd_road_knot *kn, double k, double dk, double px, double py)
+{
+    double dx = px - kn->x, dy = py - kn->y;
+    double xi = dx * kn->c + dy * kn->sn, eta = dy * kn->c - dx * kn->sn;
+    double den = 1.0 - k * eta;
+    if (!(den > 0.2))
+        return xi;
+    double id = 1.0 / den, t = xi * id, x = k * t, x2 = x * x;
+    double d = t * (1.0 - x2 * (1.0 / 3 - x2 * (1.0 / 5 - x2 * (1.0 / 7 - x2 / 9))));
+    double off = eta - 0.5 * k * xi * xi;
+    return d + 0.5 * dk * d * d * off * id;
+}
+
+/* Newton on g(u) = (P - C).T between knots j and j + 1 of clothoid i, where
+ * g(knot j) = glo >= 0 >= ghi = g(knot j + 1). From a close first guess one
+ * evaluation usually ends it with a Taylor step d (C + T (d - k^2 d^3 / 6)
+ * + N (k d^2 / 2 + k' d^3 / 6)): g'' = k' r at the root, so the step leaves
+ * |k' r| d^2 / 2 behind. Otherwise Newton goes on inside the bracket
+ * (bisection when a step leaves it). */
+static void clo_root(const vd_road *r, int i, double px, double py, int j, double glo,
+                     double ghi, foot *f)
 {
     const vd_road_seg *g = &r->seg[i];
-    double u = glo - ghi > 0.0 ? lo + (hi - lo) * (glo / (glo - ghi)) : 0.5 * (lo + hi);
-    if (!(u >= lo && u <= hi))
-        u = 0.5 * (lo + hi);
+    double lo = knot_u(g, j), hi = knot_u(g, j + 1);
+    double u = glo <= -ghi /* nearer knot j (g about linear) */
+                   ? lo + circle_guess(&r->knot[g->knot0 + j], g->k0 + g->dk * lo, g->dk, px, py)
+                   : hi + circle_guess(&r->knot[g->knot0 + j + 1], g->k0 + g->dk * hi, g->dk, px,
+                                       py);
+    if (!(u > lo && u < hi))
+        u = glo - ghi > 0.0 ? lo + (hi - lo) * (glo / (glo - ghi)) : 0.5 * (lo + hi);
     for (int it = 0;; it++) {
         double x, y, c, sn;
-        clo_eval(r, i, u, &x, &y, &c, &sn);
+        clo_eval(r, i, u, TOL_FINE, &x, &y, &c, &sn);
         double k = g->k0 + g->dk * u;
         double dx = px - x, dy = py - y;
         double gg = dx * c + dy * sn, off = dy * c - dx * sn;
+        double dn = 1.0 - k * off; /* -g'(u) */
+        double d = dn > 1e-9 ? gg / dn : 0.0, d2 = d * d;
+        if (dn > 1e-9 && u + d >= lo && u + d <= hi && fabs(g->dk * off) * d2 < 2e-10 &&
+            (k * k + fabs(g->dk)) * d2 < 1e-6) {
+            double ph = d * (k + 0.5 * g->dk * d);
+            double at = d - k * k * d2 * d / 6.0, an = d2 * (0.5 * k + g->dk * d / 6.0);
+            double cp = 1.0 - 0.5 * ph * ph, sp = ph - ph * ph * ph / 6.0;
+            set_foot(f, r, i, u + d, x + at * c - an * sn, y + at * sn + an * c,
+                     c * cp - sn * sp, sn * cp + c * sp, k + g->dk * d, px, py);
+            return;
+        }
         if (gg > 0.0)
             lo = u;
         else
             hi = u;
-        double den = 1.0 - k * off; /* -g'(u) */
-        double un = den > 1e-9 ? u + gg / den : 0.5 * (lo + hi);
+        double un = dn > 1e-9 ? u + d : 0.5 * (lo + hi);
         if (!(un >= lo && un <= hi))
             un = 0.5 * (lo + hi);
-        int done = fabs(un - u) < NEWTON_TOL;
-        if (done || it == NEWTON_MAX) {
+        if (it == NEWTON_MAX || fabs(un - u) < NEWTON_TOL) {
             set_foot(f, r, i, u, x, y, c, sn, k, px, py);
-            f->ok = done;
+            f->ok = it < NEWTON_MAX;
             return;
         }
         u = un;
@@ -323,7 +365,7 @@ static void seg_nearest(const vd_road *r, int i, double px, double py, foot *bes
         if (lb > 0.0 && lb * lb >= best->d2)
             continue;
         if (ga >= 0.0 && gb <= 0.0) {
-            clo_root(r, i, px, py, ua, ub, ga, gb, &f);
+            clo_root(r, i, px, py, j, ga, gb, &f);
         } else {
             set_foot(&f, r, i, ua, ka->x, ka->y, ka->c, ka->sn, g->k0 + g->dk * ua, px, py);
             consider(best, &f);
@@ -353,7 +395,7 @@ static int seg_local(const vd_road *r, int i, double px, double py, foot *f)
     double ga = g_at(px, py, r->x0[i], r->y0[i], g->c, g->sn);
     double gb = g_at(px, py, r->x0[i + 1], r->y0[i + 1], ge->c, ge->sn);
     if (ga < 0.0 && gb > 0.0) { /* both ends point outwards: search the segment */
-        f->d2 = BIG * BIG;
+        seg_end_foot(r, i, 0, px, py, f);
         seg_nearest(r, i, px, py, f);
         return f->u <= 0.0 ? BEFORE : f->u >= g->len ? AFTER : IN;
     }
@@ -376,7 +418,7 @@ static int seg_local(const vd_road *r, int i, double px, double py, foot *f)
             ghi = gm;
         }
     }
-    clo_root(r, i, px, py, knot_u(g, lo), knot_u(g, hi), glo, ghi, f);
+    clo_root(r, i, px, py, lo, glo, ghi, f);
     return IN;
 }
 
@@ -408,8 +450,8 @@ static void scan(const vd_road *r, double px, double py, int elem, foot *f)
     int n = r->n;
     for (int j = 0; j < n; j++) {
         const vd_road_seg *g = &r->seg[j];
-        if (j == elem && g->selfok * g->selfok > f->d2 && f->ok)
-            continue;
+        if (j == elem && g->kind != K_CLO && f->ok)
+            continue; /* a line's or an arc's own foot is its nearest point */
         double dx = px - g->bx, dy = py - g->by, lb = sqrt(dx * dx + dy * dy) - g->br;
         if (lb > 0.0 && lb * lb >= f->d2)
             continue;
@@ -467,13 +509,20 @@ static void locate(const vd_road *r, double px, double py, int *hint, foot *f)
         }
     }
     if (elem == -2) { /* cannot happen (the walk turns at most once); be safe */
-        f->d2 = BIG * BIG;
+        ray_foot(r, 0, px, py, f);
         f->ok = 0;
     }
-    double clear = elem == -1  ? r->clear_before
-                   : elem == n ? r->clear_after
-                   : elem >= 0 ? r->seg[elem].clear
-                               : 0.0;
+    double clear = elem == -1 ? r->clear_before : elem == n ? r->clear_after : 0.0;
+    if (elem >= 0 && elem < n) {
+        const vd_road_seg *g = &r->seg[elem];
+        if (g->kind == K_LINE) {
+            clear = g->clear;
+        } else {
+            double q = f->u * g->idstep;
+            int j = q > 0.0 ? (q < g->nknot - 1 ? (int)q : g->nknot - 2) : 0;
+            clear = r->knot[g->knot0 + j].clear;
+        }
+    }
     if (!(f->ok && f->d2 < clear * clear))
         scan(r, px, py, elem, f);
     if (hint)
@@ -481,75 +530,108 @@ static void locate(const vd_road *r, double px, double py, int *hint, foot *f)
 }
 
 /* ---- init -------------------------------------------------------------------------- */
-static double point_ray_dist(double px, double py, double ax, double ay, double ux, double uy)
+/* A piece of the centre line for the clearances: within rho of the segment
+ * A + t u, t in [0, len] (a ray: t >= 0), turning tau, curvature <= kmax. */
+typedef struct piece {
+    double ax, ay, ux, uy, len, rho, tau, kmax;
+    int ray;
+    double *clear; /* where its clearance goes */
+} piece;
+
+static double pt_piece(double px, double py, const piece *l)
 {
-    double t = (px - ax) * ux + (py - ay) * uy;
-    if (t < 0.0)
-        t = 0.0;
-    double dx = px - ax - t * ux, dy = py - ay - t * uy;
+    double t = (px - l->ax) * l->ux + (py - l->ay) * l->uy;
+    t = t > 0.0 ? (l->ray || t < l->len ? t : l->len) : 0.0;
+    double dx = px - l->ax - t * l->ux, dy = py - l->ay - t * l->uy;
     return sqrt(dx * dx + dy * dy);
 }
 
-static double ray_ray_dist(const double a[4], const double b[4])
+/* Distance between the two segments (rays): 0 when they cross, else the
+ * least from an end of one to the other. */
+static double piece_dist(const piece *a, const piece *b)
 {
-    /* a, b: {x, y, ux, uy}; crossing -> 0 */
-    double den = a[2] * b[3] - a[3] * b[2];
-    if (fabs(den) > 1e-15) {
-        double wx = b[0] - a[0], wy = b[1] - a[1];
-        double t = (wx * b[3] - wy * b[2]) / den, s = (wx * a[3] - wy * a[2]) / den;
-        if (t >= 0.0 && s >= 0.0)
+    double den = a->ux * b->uy - a->uy * b->ux;
+    if (fabs(den) > 1e-14) {
+        double wx = b->ax - a->ax, wy = b->ay - a->ay;
+        double t = (wx * b->uy - wy * b->ux) / den, s = (wx * a->uy - wy * a->ux) / den;
+        if (t >= 0.0 && (a->ray || t <= a->len) && s >= 0.0 && (b->ray || s <= b->len))
             return 0.0;
     }
-    double d1 = point_ray_dist(a[0], a[1], b[0], b[1], b[2], b[3]);
-    double d2 = point_ray_dist(b[0], b[1], a[0], a[1], a[2], a[3]);
-    return d1 < d2 ? d1 : d2;
+    double d = pt_piece(a->ax, a->ay, b), e = pt_piece(b->ax, b->ay, a);
+    d = e < d ? e : d;
+    if (!a->ray) {
+        e = pt_piece(a->ax + a->len * a->ux, a->ay + a->len * a->uy, b);
+        d = e < d ? e : d;
+    }
+    if (!b->ray) {
+        e = pt_piece(b->ax + b->len * b->ux, b->ay + b->len * b->uy, a);
+        d = e < d ? e : d;
+    }
+    return d;
 }
 
-/* Clearances: element e = 0 (start continuation), 1..n (segments), n + 1
- * (end continuation). A foot on e at distance D is the nearest point of the
- * whole line when D < clear(e): within the window e-1..e+1 (total turning
- * T < pi/2, curvature <= K) a second foot is at least cos(T) / K away, and
- * every other element is at least twice its bounding-circle separation
- * away. */
-static void init_clearance(vd_road *r, const double *tau, const double *kmax)
+/* A curve piece of arc length L from (xa, ya) to (xb, yb): every point has
+ * |P - A| + |P - B| <= L, so it lies within sqrt(L^2 - c^2) / 2 of the
+ * chord c. */
+static void curve_piece(piece *q, double xa, double ya, double xb, double yb, double L)
 {
-    int n = r->n, ne = n + 2;
-    double ray[2][4] = {{r->x0[0], r->y0[0], -r->seg[0].c, -r->seg[0].sn},
-                        {r->x0[n], r->y0[n], r->seg[n].c, r->seg[n].sn}};
-    for (int e = 0; e < ne; e++) {
-        double th = 0.0, km = 0.0;
-        for (int w = e - 1; w <= e + 1; w++) {
-            if (w < 1 || w > n)
-                continue;
-            th += tau[w - 1];
-            km = kmax[w - 1] > km ? kmax[w - 1] : km;
+    double cx = xb - xa, cy = yb - ya, c = sqrt(cx * cx + cy * cy);
+    q->ax = xa;
+    q->ay = ya;
+    q->ux = c > 0.0 ? cx / c : 1.0;
+    q->uy = c > 0.0 ? cy / c : 0.0;
+    q->len = c;
+    double w = L * L - c * c;
+    q->rho = 0.5 * sqrt(w > 0.0 ? w : 0.0) + 1e-9 * (1.0 + L);
+    q->ray = 0;
+}
+
+#define MAX_PIECES (VD_ROAD_MAX_KNOTS + VD_MAX_SEGMENTS + 2)
+
+/* Clearances. A foot on piece p at distance D is the nearest point of the
+ * whole line when, for some window of pieces around p with total turning
+ * T < pi/2 and curvature <= K, D < cos(T) / K (a second foot inside the
+ * window would be at least that far: (C2 - C1).T1 >= ds cos T against
+ * |sin(h2 - h1)| <= K ds) and D is less than half the distance from p to
+ * every piece outside the window. The best window of each piece is kept. */
+static void init_clearance(piece *pc, int np)
+{
+    static const int MAXW = 64;
+    for (int p = 0; p < np; p++) {
+        double dist[MAX_PIECES], pre[MAX_PIECES], suf[MAX_PIECES];
+        for (int q = 0; q < np; q++) {
+            double d = q == p ? BIG : piece_dist(&pc[p], &pc[q]) - pc[p].rho - pc[q].rho;
+            dist[q] = d > 0.0 ? d : 0.0;
         }
-        double cl = th < 0.5 * PI ? (km > 0.0 ? cos(th) / km : BIG) : 0.0;
-        for (int f = 0; f < ne; f++) {
-            if (f >= e - 1 && f <= e + 1)
-                continue;
-            double sep;
-            int er = e == 0 || e == n + 1, fr = f == 0 || f == n + 1;
-            if (er && fr) {
-                sep = ray_ray_dist(ray[e != 0], ray[f != 0]);
-            } else if (er || fr) {
-                const vd_road_seg *g = &r->seg[(er ? f : e) - 1];
-                const double *ry = ray[(er ? e : f) != 0];
-                sep = point_ray_dist(g->bx, g->by, ry[0], ry[1], ry[2], ry[3]) - g->br;
-            } else {
-                const vd_road_seg *g = &r->seg[e - 1], *h = &r->seg[f - 1];
-                double dx = g->bx - h->bx, dy = g->by - h->by;
-                sep = sqrt(dx * dx + dy * dy) - g->br - h->br;
+        for (int q = 0; q < np; q++)
+            pre[q] = q && pre[q - 1] < dist[q] ? pre[q - 1] : dist[q];
+        for (int q = np - 1; q >= 0; q--)
+            suf[q] = q < np - 1 && suf[q + 1] < dist[q] ? suf[q + 1] : dist[q];
+        double best = 0.0, th = pc[p].tau, km = pc[p].kmax;
+        int a = p, b = p;
+        for (int w = 0; w < MAXW && th < 0.5 * PI; w++) {
+            double adj = km > 0.0 ? cos(th) / km : BIG;
+            double out = BIG;
+            if (a > 0)
+                out = pre[a - 1];
+            if (b < np - 1 && suf[b + 1] < out)
+                out = suf[b + 1];
+            double cand = adj < 0.5 * out ? adj : 0.5 * out;
+            best = cand > best ? cand : best;
+            if (a == 0 && b == np - 1)
+                break;
+            if (a > 0) {
+                a--;
+                th += pc[a].tau;
+                km = pc[a].kmax > km ? pc[a].kmax : km;
             }
-            sep = sep > 0.0 ? 0.5 * sep : 0.0;
-            cl = sep < cl ? sep : cl;
+            if (b < np - 1) {
+                b++;
+                th += pc[b].tau;
+                km = pc[b].kmax > km ? pc[b].kmax : km;
+            }
         }
-        if (e == 0)
-            r->clear_before = cl;
-        else if (e == n + 1)
-            r->clear_after = cl;
-        else
-            r->seg[e - 1].clear = cl;
+        *pc[p].clear = best;
     }
 }
 
@@ -563,7 +645,7 @@ static void clo_sample(const vd_road *r, int i, int q, double *x, double *y)
         *y = r->knot[g->knot0 + j].y;
     } else {
         double c, sn;
-        clo_eval(r, i, 0.5 * (knot_u(g, j) + knot_u(g, j + 1)), x, y, &c, &sn);
+        clo_eval(r, i, 0.5 * (knot_u(g, j) + knot_u(g, j + 1)), TOL_FINE, x, y, &c, &sn);
     }
 }
 
@@ -596,6 +678,16 @@ static void clo_bound(vd_road *r, int i)
     g->br = m + 0.25 * maxstep;
 }
 
+/* turning integral of |k0 + dk u| over [ua, ub] */
+static double turning(double k0, double dk, double ua, double ub)
+{
+    double ka = k0 + dk * ua, kb = k0 + dk * ub, L = ub - ua;
+    double a0 = fabs(ka), a1 = fabs(kb);
+    if ((ka >= 0.0) == (kb >= 0.0))
+        return 0.5 * (a0 + a1) * L;
+    return 0.5 * (ka * ka + kb * kb) / (a0 + a1) * L;
+}
+
 void vd_road_init(vd_road *r, const vd_road_params *p)
 {
     memset(r, 0, sizeof *r);
@@ -606,12 +698,11 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
     r->h0[0] = p ? p->heading : 0.0;
     r->flat = !p || (p->grade == 0.0 && p->crossfall == 0.0 && p->n_bumps <= 0);
 
-    /* the segments as evaluated: kind, curvature, knots wanted */
+    /* the segments as evaluated: kind, curvature, pieces wanted */
     int np = p ? p->n_segments : 0;
     np = np < 0 ? 0 : np > VD_MAX_SEGMENTS ? VD_MAX_SEGMENTS : np;
-    double want[VD_MAX_SEGMENTS], tau[VD_MAX_SEGMENTS], kmax[VD_MAX_SEGMENTS];
-    double wsum = 0.0;
-    int n = 0, nclo = 0;
+    double want[VD_MAX_SEGMENTS], wsum = 0.0;
+    int n = 0, ncurved = 0;
     for (int q = 0; q < np; q++) {
         const vd_road_segment *s = &p->segments[q];
         double L = s->length, k0 = s->curvature_start, k1 = s->curvature_end;
@@ -626,35 +717,38 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
         g->k0 = k0;
         g->dk = k1 != k0 ? (k1 - k0) / L : 0.0;
         g->kind = k0 == k1 ? (k0 == 0.0 ? K_LINE : fabs(k0) >= ARC_MIN_K ? K_ARC : K_CLO) : K_CLO;
-        double a0 = fabs(k0), a1 = fabs(k1);
-        kmax[n] = a0 > a1 ? a0 : a1;
-        tau[n] = (k0 >= 0.0) == (k1 >= 0.0) ? 0.5 * (a0 + a1) * L
-                                              : 0.5 * (k0 * k0 + k1 * k1) / (a0 + a1) * L;
-        want[n] = 0.0;
-        if (g->kind == K_CLO) {
-            /* pieces m: kmax D / 2 + |dk| D^2 / 4 <= KNOT_PHASE with D = L / m */
-            double m = ceil(kmax[n] * L / (2.0 * KNOT_PHASE));
-            m = m < 1.0 ? 1.0 : m > 1e6 ? 1e6 : m;
-            for (int it = 0; it < 64; it++) {
+        double a0 = fabs(k0), a1 = fabs(k1), km = a0 > a1 ? a0 : a1, m = 0.0;
+        if (g->kind == K_ARC) {
+            m = ceil(a0 * L / ARC_PIECE);
+        } else if (g->kind == K_CLO) {
+            /* kmax D / 2 + |dk| D^2 / 4 <= KNOT_PHASE with D = L / m */
+            m = ceil(km * L / (2.0 * KNOT_PHASE));
+            m = m < 1.0 ? 1.0 : m;
+            for (int it = 0; it < 64 && m < 1e6; it++) {
                 double D = L / m;
-                if (kmax[n] * D / 2.0 + fabs(g->dk) * D * D / 4.0 <= KNOT_PHASE || m >= 1e6)
+                if (km * D / 2.0 + fabs(g->dk) * D * D / 4.0 <= KNOT_PHASE)
                     break;
-                m *= 1.25;
-                m = ceil(m);
+                m = ceil(m * 1.25);
             }
+        }
+        if (g->kind != K_LINE) {
+            m = m < 1.0 ? 1.0 : m > 1e6 ? 1e6 : m;
             want[n] = m;
             wsum += m;
-            nclo++;
+            ncurved++;
         }
         n++;
     }
     r->n = n;
-    /* knot budget: m + 1 knots per clothoid */
-    double avail = (double)(VD_ROAD_MAX_KNOTS - 2 * nclo);
-    double scale = wsum + nclo > VD_ROAD_MAX_KNOTS ? avail / wsum : 1.0;
+    /* the knot budget: m + 1 per arc or clothoid */
+    double scale = wsum + ncurved > VD_ROAD_MAX_KNOTS
+                       ? (double)(VD_ROAD_MAX_KNOTS - 2 * ncurved) / wsum
+                       : 1.0;
 
-    /* poses, knots, bounding circles */
-    int nk = 0;
+    /* poses, knots, bounding circles, pieces */
+    static const double pinf = BIG;
+    piece pc[MAX_PIECES];
+    int npc = 1, nk = 0; /* pc[0]: the start continuation, below */
     for (int i = 0; i < n; i++) {
         vd_road_seg *g = &r->seg[i];
         double L = g->len, h = r->h0[i];
@@ -662,7 +756,6 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
         g->sn = sin(h);
         r->s0[i + 1] = r->s0[i] + L;
         r->h0[i + 1] = h + L * (g->k0 + 0.5 * g->dk * L);
-        g->selfok = BIG;
         double xs = r->x0[i], ys = r->y0[i], xe, ye;
         if (g->kind == K_LINE) {
             xe = xs + L * g->c;
@@ -670,48 +763,65 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
             g->bx = 0.5 * (xs + xe);
             g->by = 0.5 * (ys + ye);
             g->br = 0.5 * L;
-        } else if (g->kind == K_ARC) {
-            double c, sn, k;
-            seg_eval(r, i, L, &xe, &ye, &c, &sn, &k);
-            g->cx = xs - g->sn / g->k0;
-            g->cy = ys + g->c / g->k0;
-            if (fabs(g->k0) * L >= PI) {
-                g->bx = g->cx;
-                g->by = g->cy;
-                g->br = 1.0 / fabs(g->k0);
-            } else { /* a minor arc lies in the circle on its chord */
-                g->bx = 0.5 * (xs + xe);
-                g->by = 0.5 * (ys + ye);
-                g->br = 0.5 * sqrt((xe - xs) * (xe - xs) + (ye - ys) * (ye - ys));
-            }
+            piece *q = &pc[npc++];
+            *q = (piece){xs, ys, g->c, g->sn, L, 0.0, 0.0, 0.0, 0, &g->clear};
         } else {
             int m = (int)(want[i] * scale);
             m = m < 1 ? 1 : m;
             g->knot0 = nk;
             g->nknot = m + 1;
             g->dstep = L / m;
-            double kx = xs, ky = ys;
+            g->idstep = m / L;
+            if (g->kind == K_ARC) {
+                g->cx = xs - g->sn / g->k0;
+                g->cy = ys + g->c / g->k0;
+            }
             for (int j = 0; j <= m; j++) {
                 double u = knot_u(g, j);
                 vd_road_knot *k = &r->knot[nk + j];
-                if (j > 0) {
-                    double up = knot_u(g, j - 1), fr, fi, er, ei;
-                    const vd_road_knot *kp = k - 1;
-                    clo_int(g->k0 + g->dk * up, 0.5 * g->dk, u - up, &fr, &fi, &er, &ei);
-                    kx = kp->x + kp->c * fr - kp->sn * fi;
-                    ky = kp->y + kp->sn * fr + kp->c * fi;
-                }
-                k->x = kx;
-                k->y = ky;
                 k->h = j == m ? r->h0[i + 1] : h + u * (g->k0 + 0.5 * g->dk * u);
                 k->c = j == 0 ? g->c : cos(k->h);
                 k->sn = j == 0 ? g->sn : sin(k->h);
+                if (j == 0) {
+                    k->x = xs;
+                    k->y = ys;
+                } else if (g->kind == K_ARC) {
+                    double c, sn, kk;
+                    seg_eval(r, i, u, &k->x, &k->y, &c, &sn, &kk);
+                } else {
+                    double up = knot_u(g, j - 1), fr, fi, er, ei;
+                    const vd_road_knot *kp = k - 1;
+                    clo_int(g->k0 + g->dk * up, 0.5 * g->dk, u - up, TOL_FINE, &fr, &fi, &er,
+                            &ei);
+                    k->x = kp->x + kp->c * fr - kp->sn * fi;
+                    k->y = kp->y + kp->sn * fr + kp->c * fi;
+                }
+                if (j > 0) {
+                    double up = knot_u(g, j - 1);
+                    piece *q = &pc[npc++];
+                    curve_piece(q, (k - 1)->x, (k - 1)->y, k->x, k->y, u - up);
+                    q->tau = turning(g->k0, g->dk, up, u);
+                    double ka = fabs(g->k0 + g->dk * up), kb = fabs(g->k0 + g->dk * u);
+                    q->kmax = ka > kb ? ka : kb;
+                    q->clear = &(k - 1)->clear;
+                }
             }
             nk += m + 1;
-            xe = kx;
-            ye = ky;
-            clo_bound(r, i);
-            g->selfok = tau[i] < 0.5 * PI ? (kmax[i] > 0.0 ? cos(tau[i]) / kmax[i] : BIG) : 0.0;
+            xe = r->knot[nk - 1].x;
+            ye = r->knot[nk - 1].y;
+            if (g->kind == K_ARC) {
+                if (fabs(g->k0) * L >= PI) {
+                    g->bx = g->cx;
+                    g->by = g->cy;
+                    g->br = 1.0 / fabs(g->k0);
+                } else { /* a minor arc lies in the circle on its chord */
+                    g->bx = 0.5 * (xs + xe);
+                    g->by = 0.5 * (ys + ye);
+                    g->br = 0.5 * sqrt((xe - xs) * (xe - xs) + (ye - ys) * (ye - ys));
+                }
+            } else {
+                clo_bound(r, i);
+            }
         }
         g->br += 1e-9 + 1e-12 * g->br;
         r->x0[i + 1] = xe;
@@ -724,7 +834,11 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
         r->clear_before = r->clear_after = BIG;
         return;
     }
-    init_clearance(r, tau, kmax);
+    pc[0] = (piece){r->x0[0], r->y0[0], -r->seg[0].c, -r->seg[0].sn, pinf, 0.0, 0.0, 0.0, 1,
+                    &r->clear_before};
+    pc[npc++] = (piece){r->x0[n], r->y0[n], r->seg[n].c, r->seg[n].sn, pinf, 0.0, 0.0, 0.0, 1,
+                        &r->clear_after};
+    init_clearance(pc, npc);
 }
 
 /* ---- the public queries ----------------------------------------------------------- */

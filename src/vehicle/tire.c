@@ -136,6 +136,7 @@ void vd_tire_prepare(const vd_tire_params *p, vd_tire_coef *c)
         double y1 = deg1[k] * fn, y2 = 2.0 * deg2[k] * fn;
         c->da[k] = (2.0 * y1 - 0.5 * y2) / fn;
         c->db[k] = -(y1 - 0.5 * y2) / (fn * fn);
+        c->fzcap[k] = c->db[k] < 0.0 ? -c->da[k] / (2.0 * c->db[k]) : 1e30;
     }
     for (int k = 0; k < 7; k++) {
         c->ld[k] = (lin2[k] - lin1[k]) / fn;
@@ -143,6 +144,16 @@ void vd_tire_prepare(const vd_tire_params *p, vd_tire_coef *c)
     }
     c->mu_nom = p->mu_nom;
     c->len_per_sqrt_fz = p->contact_length / sqrt(fn);
+}
+
+/* Degressive law k at load fz: Fz (a + b Fz) up to the parabola's vertex,
+ * its maximum beyond (a tire far above twice its nominal load, e.g. the
+ * outer front wheel of a car on two wheels, keeps its peak force instead
+ * of a parabola that would fall to zero and below). */
+static inline double deg_law(const vd_tire_coef *c, int k, double fz)
+{
+    double f = fz < c->fzcap[k] ? fz : c->fzcap[k];
+    return f * (c->da[k] + c->db[k] * f);
 }
 
 void vd_tire_steady_c(const vd_tire_coef *c, double fz, double mu, double sx, double sy,
@@ -156,16 +167,16 @@ void vd_tire_steady_c(const vd_tire_coef *c, double fz, double mu, double sx, do
     }
     double ms = mu / c->mu_nom;
     double cx[5], cy[5];
-    cx[0] = fz * (c->da[0] + c->db[0] * fz);
+    cx[0] = deg_law(c, 0, fz);
     cx[1] = c->lc[0] + c->ld[0] * fz;
-    cx[2] = fz * (c->da[1] + c->db[1] * fz) * ms;
+    cx[2] = deg_law(c, 1, fz) * ms;
     cx[3] = c->lc[1] + c->ld[1] * fz;
-    cx[4] = fz * (c->da[2] + c->db[2] * fz) * ms;
-    cy[0] = fz * (c->da[3] + c->db[3] * fz);
+    cx[4] = deg_law(c, 2, fz) * ms;
+    cy[0] = deg_law(c, 3, fz);
     cy[1] = c->lc[2] + c->ld[2] * fz;
-    cy[2] = fz * (c->da[4] + c->db[4] * fz) * ms;
+    cy[2] = deg_law(c, 4, fz) * ms;
     cy[3] = c->lc[3] + c->ld[3] * fz;
-    cy[4] = fz * (c->da[5] + c->db[5] * fz) * ms;
+    cy[4] = deg_law(c, 5, fz) * ms;
     double nl0 = c->lc[4] + c->ld[4] * fz;
     double sy0 = c->lc[5] + c->ld[5] * fz;
     double sye = c->lc[6] + c->ld[6] * fz;
@@ -185,9 +196,9 @@ double vd_tire_lateral_slip_for(const vd_tire_coef *c, double fz, double mu, dou
     if (fz <= 0.0 || fy == 0.0)
         return 0.0;
     double ms = mu / c->mu_nom;
-    double df0 = fz * (c->da[3] + c->db[3] * fz);
+    double df0 = deg_law(c, 3, fz);
     double sm = c->lc[2] + c->ld[2] * fz;
-    double fm = fz * (c->da[4] + c->db[4] * fz) * ms;
+    double fm = deg_law(c, 4, fz) * ms;
     double F = fabs(fy);
     if (F >= fm)
         return fy > 0 ? sm : -sm;

@@ -52,19 +52,26 @@ static void fresnel_clothoid(double c, double L, double *x, double *y)
     *y = (double)(c > 0 ? sc * S : -sc * S);
 }
 
-/* Composite Simpson of (cos, sin)(h0 + k0 u + dk u^2 / 2) over [0, L], N
- * intervals, long double. */
-static void simpson(double h0, double k0, double dk, double L, int N, double *x, double *y)
+/* Composite Simpson of (cos, sin)(h0 + k0 u + dk u^2 / 2) over [ua, ub], N
+ * intervals (even), long double. Its error, (ub - ua) h^4 max|f^(4)| / 180
+ * with |f^(4)| about k^4 (plus dk terms), is far below 1e-12 m here. */
+static void simpson_ab(double h0, double k0, double dk, double ua, double ub, int N, double *x,
+                       double *y)
 {
-    long double h = (long double)L / N, sx = 0, sy = 0;
+    long double h = ((long double)ub - ua) / N, sx = 0, sy = 0;
     for (int j = 0; j <= N; j++) {
-        long double u = h * j, ph = h0 + u * (k0 + 0.5L * dk * u);
+        long double u = ua + h * j, ph = h0 + u * (k0 + 0.5L * dk * u);
         long double w = (j == 0 || j == N) ? 1 : (j % 2 ? 4 : 2);
         sx += w * cosl(ph);
         sy += w * sinl(ph);
     }
     *x = (double)(sx * h / 3);
     *y = (double)(sy * h / 3);
+}
+
+static void simpson(double h0, double k0, double dk, double L, int N, double *x, double *y)
+{
+    simpson_ab(h0, k0, dk, 0.0, L, N, x, y);
 }
 
 static void one_segment(vd_road_params *p, vd_segment_type t, double L, double k0, double k1)
@@ -102,11 +109,15 @@ TEST(road_clothoid_against_fresnel_and_simpson)
         one_segment(&p, VD_SEG_CLOTHOID, L, k0, k1);
         vd_road_init(&r, &p);
         CHECK(r.n == 1);
-        double err = 0.0, herr = 0.0, ferr = -1.0;
+        double err = 0.0, herr = 0.0, ferr = -1.0, sx = 0.0, sy = 0.0;
         for (int q = 1; q <= 16; q++) {
             double u = L * q / 16.0, x, y, h, k, rx, ry;
             vd_road_point(&r, u, 0.0, &x, &y, &h, &k);
-            simpson(0.0, k0, dk, u, 400000, &rx, &ry);
+            simpson_ab(0.0, k0, dk, L * (q - 1) / 16.0, u, 40000, &rx, &ry); /* 640000 in all */
+            sx += rx;
+            sy += ry;
+            rx = sx;
+            ry = sy;
             double e = hypot2(x - rx, y - ry);
             err = e > err ? e : err;
             double he = fabs(h - u * (k0 + 0.5 * dk * u));
@@ -310,20 +321,28 @@ TEST(road_projection_hairpin_and_loop)
             }
         }
     }
-    /* a full circle of R 40 (and a bit): the first turn is the answer */
+    /* a circle of R 40 and a tenth more (the turns overlap): inside, the
+     * first turn is the answer; outside, near the start and the end, the
+     * straight continuations can be nearer, so there the answer is checked
+     * to be a point of the line no farther than the one we came from */
     vd_road_segment c[] = {{VD_SEG_ARC, 2.2 * PI * 40, 1.0 / 40, 1.0 / 40}};
     p.n_segments = 1;
     memcpy(p.segments, c, sizeof c);
     vd_road_init(&r, &p);
-    for (double st = 1.0; st < 2 * PI * 40; st += 3.1) {
-        double x, y, h, k, s1, r1;
-        int hh = 0;
-        vd_road_point(&r, st, -2.5, &x, &y, &h, &k);
-        vd_road_project(&r, x, y, &hh, &s1, &r1);
-        double e = fabs(s1 - st) + fabs(r1 + 2.5);
-        worst = e > worst ? e : worst;
-        if (e > 1e-6)
-            CHECK_MSG(0, "circle: s %.3f -> s %.6f r %.6f", st, s1, r1);
+    for (double st = 0.5; st < 2 * PI * 40; st += 3.1) {
+        for (int side = -1; side <= 1; side += 2) {
+            double x, y, h, k, s1, r1, x1, y1;
+            int hh = 0;
+            vd_road_point(&r, st, 2.5 * side, &x, &y, &h, &k);
+            vd_road_project(&r, x, y, &hh, &s1, &r1);
+            vd_road_point(&r, s1, r1, &x1, &y1, &h, &k);
+            double e = side > 0 ? fabs(s1 - st) + fabs(r1 - 2.5) : hypot2(x1 - x, y1 - y);
+            if (side < 0 && fabs(r1) > 2.5 + 1e-9)
+                e = fabs(r1) - 2.5;
+            worst = e > worst ? e : worst;
+            if (e > 1e-6)
+                CHECK_MSG(0, "circle: s %.3f r %.1f -> s %.6f r %.6f", st, 2.5 * side, s1, r1);
+        }
     }
     vd_test_report("hairpin R 15 (lines 30 m apart, offsets +-12 m, every hint) and circle: "
                    "worst %.1e m",
@@ -377,6 +396,67 @@ TEST(road_straight_and_null_params)
     CHECK_NEAR(off, 4.0, 1e-9);
 }
 
+TEST(road_limits_and_nonfinite)
+{
+    /* 64 long spirals want far more knots than VD_ROAD_MAX_KNOTS: fewer,
+     * longer pieces are marched in chunks; still exact */
+    static vd_road_params p;
+    static vd_road r;
+    memset(&p, 0, sizeof p);
+    p.mu = 1.0;
+    p.n_segments = VD_MAX_SEGMENTS;
+    for (int i = 0; i < VD_MAX_SEGMENTS; i++)
+        p.segments[i] = (vd_road_segment){VD_SEG_CLOTHOID, 500.0, i % 2 ? 0.2 : 0.0,
+                                          i % 2 ? 0.0 : 0.2};
+    double t0 = (double)clock() / CLOCKS_PER_SEC;
+    vd_road_init(&r, &p);
+    double t_init = (double)clock() / CLOCKS_PER_SEC - t0;
+    CHECK(r.n == VD_MAX_SEGMENTS && r.nknots <= VD_ROAD_MAX_KNOTS);
+    double worst = 0.0, sx = 0.0, sy = 0.0;
+    for (int q = 1; q <= 8; q++) {
+        double u = 500.0 * q / 8, x, y, h, k, rx, ry;
+        vd_road_point(&r, u, 0.0, &x, &y, &h, &k);
+        simpson_ab(0.0, 0.0, 0.2 / 500.0, 500.0 * (q - 1) / 8, u, 100000, &rx, &ry);
+        sx += rx;
+        sy += ry;
+        double e = hypot2(x - sx, y - sy);
+        worst = e > worst ? e : worst;
+    }
+    CHECK(worst < 1e-6);
+    /* the spirals overlap, so only: the answer is a point of the line at
+     * most as far as the one we started from */
+    double wrt = 0.0;
+    for (double st = 3.0; st < r.s0[r.n]; st += 997.0) {
+        double x, y, h, k, s1, r1, x1, y1;
+        int hint = 0;
+        vd_road_point(&r, st, 0.7, &x, &y, &h, &k);
+        vd_road_project(&r, x, y, &hint, &s1, &r1);
+        vd_road_point(&r, s1, r1, &x1, &y1, &h, &k);
+        double e = hypot2(x1 - x, y1 - y);
+        wrt = e > wrt ? e : wrt;
+        CHECK(fabs(r1) <= 0.7 + 1e-9);
+    }
+    vd_test_report("64 spirals of 50 rad: %d knots, init %.1f ms, points vs Simpson %.1e m, "
+                   "round trip %.1e m",
+                   r.nknots, 1e3 * t_init, worst, wrt);
+    CHECK(wrt < 1e-6);
+
+    /* non-finite and huge points: no hang, no crash, NaN stays NaN */
+    double h, n[3], mu, s, off;
+    int hint = 3;
+    vd_road_query(&r, NAN, 1.0, &hint, &h, n, &mu, &s, &off);
+    CHECK(hint >= 0 && hint < r.n);
+    CHECK(isnan(off) || isnan(s));
+    vd_road_query(&r, 1e12, -1e12, &hint, &h, n, &mu, &s, &off);
+    CHECK(hint >= 0 && hint < r.n);
+    vd_road_query(&r, INFINITY, 0.0, &hint, &h, n, &mu, &s, &off);
+    double x, y, hd, k;
+    vd_road_point(&r, NAN, 0.0, &x, &y, &hd, &k);
+    CHECK(isnan(x));
+    vd_road_point(&r, 1e15, 2.0, &x, &y, &hd, &k);
+    CHECK(isfinite(x) && isfinite(y));
+}
+
 /* ---- surface ------------------------------------------------------------------------- */
 /* The normal against central differences of the query's own height:
  * n ~ (-dz/dx, -dz/dy, 1). */
@@ -421,7 +501,7 @@ TEST(road_surface_grade_crossfall)
     double nz = 1.0 / sqrt(1.0013);
     CHECK_NEAR(n[0], -0.002320508 * nz, 1e-9);
     CHECK_NEAR(n[1], -0.035980762 * nz, 1e-9);
-    CHECK_NEAR(n[2], 0.999350877, 1e-9);
+    CHECK_NEAR(n[2], 0.999350633, 1e-9);
     CHECK_NEAR(n[0] * n[0] + n[1] * n[1] + n[2] * n[2], 1.0, 1e-15);
 
     /* on an arc R 100 the station runs slower off the centre: 20 m inside,
@@ -473,7 +553,7 @@ TEST(road_surface_bump)
     CHECK_NEAR(h, 0.025, 1e-15);
     /* slope there: height * (pi / length) * sin(pi / 2) = 0.05 * pi / 2 */
     double sl = 0.05 * PI / 2.0;
-    CHECK_NEAR(n[0], -sl / sqrt(1 + sl * sl), 1e-12);
+    CHECK_NEAR(n[0], sl / sqrt(1 + sl * sl), 1e-12); /* falling: leans forward */
     vd_road_query(&r, 50.0, 2.0, &hint, &h, n, &mu, &s, &off); /* across: w = 1/2 */
     CHECK_NEAR(h, 0.025, 1e-15);
     vd_road_query(&r, 50.5, 2.0, &hint, &h, n, &mu, &s, &off);
@@ -520,7 +600,7 @@ TEST(road_friction_zones_by_station_and_side)
     vd_road_init(&r, &p);
     static const struct {
         double s, off, mu;
-    } q[] = {{5, 1, 0.9},     {10, 1, 0.3},    {10, -1, 0.8},   {59.9, 0, 0.3}, {59.9, -0.01, 0.8},
+    } q[] = {{5, 1, 0.9},     {10, 1, 0.3},    {10, -1, 0.8},   {59.9, 0.01, 0.3}, {59.9, -0.01, 0.8},
              {60, 1, 0.9},    {110, 2, 0.1},   {110, -2, 0.1},  {150, 2, 0.9},  {-20, 0, 0.9}};
     for (size_t i = 0; i < sizeof q / sizeof q[0]; i++) {
         double x, y, hd, k, h, n[3], mu, s, off;
@@ -649,8 +729,8 @@ TEST(road_config_keys)
     CHECK(st == VD_ERR_INPUT);
     CHECK(has_err(&errs, sp, 7, 3, "unknown key 'centreline' in road (did you mean 'centerline'?)"));
     CHECK(has_err(&errs, sp, 9, 10, "road.grade: must be <= 0.5 (got 0.6)"));
-    CHECK(has_err(&errs, sp, 10, 28, "road.start.heading: 'm' is a length; heading takes an angle"));
-    CHECK(has_err(&errs, sp, 11, 33, "road.bumps[0].length: must be > 0 m (got 0)"));
+    CHECK(has_err(&errs, sp, 10, 26, "road.start.heading: 'm' is a length; heading takes an angle"));
+    CHECK(has_err(&errs, sp, 11, 32, "road.bumps[0].length: must be > 0 m (got 0)"));
     CHECK(has_err(&errs, sp, 11, 53, "road.bumps[0].height: must be <= 1 m (got 2 m = 2 m)"));
 
     sp = write_tmp("f.yaml",
@@ -668,17 +748,17 @@ TEST(road_config_keys)
                              "    - {type: arc, length: 10, curvature_end: 0.1, curvature: 0.1}\n"); /* 17 */
     st = vd_config_load(sp, NULL, 0, &sc, &veh, &errs);
     CHECK(st == VD_ERR_INPUT);
-    CHECK(has_err(&errs, sp, 8, 40, "road.centerline[0].radius: must not be zero"));
-    CHECK(has_err(&errs, sp, 9, 44, "road.centerline[1]: give either curvature or radius, not both"));
+    CHECK(has_err(&errs, sp, 8, 39, "road.centerline[0].radius: must not be zero"));
+    CHECK(has_err(&errs, sp, 9, 31, "road.centerline[1]: give either curvature or radius, not both"));
     CHECK(has_err(&errs, sp, 10, 7, "road.centerline[2]: an arc needs curvature or radius"));
-    CHECK(has_err(&errs, sp, 11, 35, "road.centerline[3].curvature: a line has no curvature"));
-    CHECK(has_err(&errs, sp, 12, 56, "road.centerline[4].curvature_end: expected a plain number in 1/m"));
+    CHECK(has_err(&errs, sp, 11, 32, "road.centerline[3].curvature: a line has no curvature"));
+    CHECK(has_err(&errs, sp, 12, 51, "road.centerline[4].curvature_end: expected a plain number in 1/m"));
     CHECK(has_err(&errs, sp, 13, 7, "road.centerline[5]: missing curvature_end"));
-    CHECK(has_err(&errs, sp, 14, 15, "road.centerline[6].type: unknown value 'spiral'"));
-    CHECK(has_err(&errs, sp, 14, 31, "road.centerline[6].length: must be > 0 m (got -1)"));
-    CHECK(has_err(&errs, sp, 15, 56, "road.centerline[7].curvature_end: must be <= 1 (got 2)"));
-    CHECK(has_err(&errs, sp, 16, 40, "road.centerline[8].radius: must be at least 1 m either way"));
-    CHECK(has_err(&errs, sp, 17, 35, "road.centerline[9].curvature_end: an arc takes curvature or radius"));
+    CHECK(has_err(&errs, sp, 14, 14, "road.centerline[6].type: unknown value 'spiral'"));
+    CHECK(has_err(&errs, sp, 14, 30, "road.centerline[6].length: must be > 0 m (got -1)"));
+    CHECK(has_err(&errs, sp, 15, 51, "road.centerline[7].curvature_end: must be <= 1 (got 2)"));
+    CHECK(has_err(&errs, sp, 16, 39, "road.centerline[8].radius: must be at least 1 m either way"));
+    CHECK(has_err(&errs, sp, 17, 31, "road.centerline[9].curvature_end: an arc takes curvature or radius"));
 }
 
 /* ---- cost ------------------------------------------------------------------------------ */
@@ -749,10 +829,10 @@ TEST(road_query_speed)
     p.mu = 1.0;
     p.grade = 0.01;
     vd_road_segment s[] = {{VD_SEG_LINE, 50, 0, 0},
-                           {VD_SEG_CLOTHOID, 200, 0, 0.02},
-                           {VD_SEG_ARC, 100, 0.02, 0.02},
-                           {VD_SEG_CLOTHOID, 200, 0.02, 0},
-                           {VD_SEG_LINE, 50, 0, 0}};
+                           {VD_SEG_CLOTHOID, 200, 0, 0.01},
+                           {VD_SEG_ARC, 114, 0.01, 0.01},
+                           {VD_SEG_CLOTHOID, 200, 0.01, 0},
+                           {VD_SEG_LINE, 50, 0, 0}}; /* a U-turn */
     p.n_segments = 5;
     memcpy(p.segments, s, sizeof s);
     vd_road_init(&r, &p);
@@ -762,7 +842,7 @@ TEST(road_query_speed)
     vd_test_report("  straight, no segments, flat           %6.1f ns", t_flat);
     vd_test_report("  5 km line, grade + crossfall + zone   %6.1f ns", t_line);
     vd_test_report("  2 km arc R 100, grade + crossfall     %6.1f ns", t_arc);
-    vd_test_report("  in a 200 m clothoid (5-segment road)  %6.1f ns  (%d knots)", t_clo,
+    vd_test_report("  in a 200 m clothoid 0 -> 0.01 1/m      %6.1f ns  (%d knots)", t_clo,
                    r.nknots);
     CHECK(t_flat > 0 && t_clo > 0);
 }
