@@ -32,9 +32,10 @@ static const char usage_text[] =
     "Options:\n"
     "  -n, --runs N       runs per scenario and variant (default 20)\n"
     "  --scenario FILE    scenario to time (repeatable; default\n"
-    "                     scenarios/step-steer-80.yaml and\n"
-    "                     scenarios/braking-100-0-abs.yaml, or the embedded copies\n"
-    "                     when those are not found from the current directory)\n"
+    "                     scenarios/step-steer-80.yaml, braking-100-0-abs.yaml,\n"
+    "                     iso-slalom-55.yaml and iso3888-1-dlc-80.yaml, or the\n"
+    "                     embedded copies when those are not found from the\n"
+    "                     current directory)\n"
     "  -h, --help         show this help\n";
 
 enum { O_N, O_SCENARIO, O_HELP };
@@ -45,8 +46,10 @@ static const vd_opt opts[] = {
     {0, 0, 0},
 };
 
-static const char *const default_scenarios[] = {"scenarios/step-steer-80.yaml",
-                                                "scenarios/braking-100-0-abs.yaml"};
+static const char *const default_scenarios[] = {
+    "scenarios/step-steer-80.yaml", "scenarios/braking-100-0-abs.yaml",
+    "scenarios/iso-slalom-55.yaml", "scenarios/iso3888-1-dlc-80.yaml"};
+#define N_DEFAULT ((int)(sizeof default_scenarios / sizeof default_scenarios[0]))
 
 typedef struct stats {
     double median, min, max;
@@ -94,7 +97,7 @@ int vd_cmd_bench(int argc, char **argv)
 {
     int rc = VD_EXIT_PASS, nruns = 20, nsc = 0;
     const char *scen[MAX_SCENARIOS];
-    char embedded[2][128];
+    char embedded[N_DEFAULT][128];
     char tmpdir[1024] = "", trace[1100] = "";
     double *cpu_tr = NULL, *cpu_no = NULL, *cpu_whole = NULL;
     vd_scenario *sc = NULL;
@@ -139,7 +142,7 @@ int vd_cmd_bench(int argc, char **argv)
         }
     }
     if (nsc == 0) {
-        for (int i = 0; i < 2; i++) {
+        for (int i = 0; i < N_DEFAULT; i++) {
             if (vd_file_exists(default_scenarios[i])) {
                 scen[nsc++] = default_scenarios[i];
             } else {

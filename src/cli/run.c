@@ -117,6 +117,11 @@ static vd_status write_summary(const run_ctx *c, const run_args *a, const char *
     for (int i = 0; i < r->n_kpis; i++)
         vd_json_number(&j, r->kpis[i].name, r->kpis[i].value);
     vd_json_end_object(&j);
+    /* closed-loop courses: the cones hit, by index (course order) */
+    vd_json_begin_array(&j, "hit_cones");
+    for (int i = 0; i < r->n_hit_cones; i++)
+        vd_json_int(&j, NULL, r->hit_cones[i]);
+    vd_json_end_array(&j);
     vd_json_number(&j, "sim_time_s", r->sim_time_s);
     vd_json_number(&j, "cpu_time_s", r->cpu_time_s);
     vd_json_number(&j, "realtime_factor",
