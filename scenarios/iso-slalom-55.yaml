@@ -19,7 +19,7 @@ driver:
   mode: vedyna
   throttle: control
 road:
-  mu: 1.0                    # dry asphalt
+  mu: dry                    # dry asphalt (presets: dry 1.0, wet 0.7, snow 0.3, icy 0.1)
 simulation:
   dt: 1 ms
   duration: 20 s

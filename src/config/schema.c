@@ -879,6 +879,43 @@ static void bind_vehicle_path(cfg_binder *b, const cfg_key *k, cfg_node *n, void
     b->vehicle_node = n;
 }
 
+/* A road friction value: a number in (0, 3] or a surface preset. */
+static const struct {
+    const char *name;
+    double mu;
+} mu_presets[] = {
+    {"dry", 1.0},  /* dry asphalt: the tire characteristics' own (mu_nom) */
+    {"wet", 0.7},  /* wet asphalt */
+    {"snow", 0.3}, /* packed snow */
+    {"icy", 0.1},  /* wet ice */
+};
+
+static void bind_mu(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base, const char *path)
+{
+    double *out = (double *)((char *)base + k->off);
+    if (n->kind == CFG_SCALAR && !cfg_scalar_is_null(n)) {
+        for (size_t i = 0; i < sizeof mu_presets / sizeof mu_presets[0]; i++)
+            if (strlen(mu_presets[i].name) == n->len &&
+                memcmp(mu_presets[i].name, n->text, n->len) == 0) {
+                *out = mu_presets[i].mu;
+                return;
+            }
+    }
+    if (n->kind == CFG_SCALAR && n->len > 0 &&
+        ((n->text[0] >= 'a' && n->text[0] <= 'z') || (n->text[0] >= 'A' && n->text[0] <= 'Z')) &&
+        !(n->len >= 3 && (memcmp(n->text, "nan", 3) == 0 || memcmp(n->text, "inf", 3) == 0))) {
+        cfg_bind_error(b, n, "%s: unknown surface '%.*s' (a friction value in (0, 3] or one of "
+                       "dry, wet, snow, icy)", path, (int)(n->len < 40 ? n->len : 40), n->text);
+        return;
+    }
+    const cfg_range r = {0, 3, 1, 1, 1, 0};
+    double v;
+    if (get_number(b, n, VD_DIM_NONE, &r, path, path, 0, &v) != 0)
+        return;
+    *out = v;
+}
+#define MU(S, F) {.name = #F, .kind = K_CUSTOM, .off = offsetof(S, F), .fn = bind_mu}
+
 /* Friction zone as written: mu sets both sides. */
 typedef struct zone_in {
     double from, to, mu_left, mu_right, mu;
@@ -887,9 +924,9 @@ typedef struct zone_in {
 static const cfg_key zone_keys[] = {
     NUMQ(zone_in, from, VD_DIM_LENGTH, R_CC(-1e6, 1e6)),
     NUMQ(zone_in, to, VD_DIM_LENGTH, R_CC(-1e6, 1e6)),
-    NUM(zone_in, mu_left, VD_DIM_NONE, R_OC(0, 3)),
-    NUM(zone_in, mu_right, VD_DIM_NONE, R_OC(0, 3)),
-    NUM(zone_in, mu, VD_DIM_NONE, R_OC(0, 3)),
+    MU(zone_in, mu_left),
+    MU(zone_in, mu_right),
+    MU(zone_in, mu),
 };
 static const cfg_table t_zone = TABLE(zone_keys);
 
@@ -1463,7 +1500,7 @@ static const cfg_key road_start_keys[] = {
 static const cfg_table t_road_start = TABLE(road_start_keys);
 
 static const cfg_key road_keys[] = {
-    NUM(RP, mu, VD_DIM_NONE, R_OC(0, 3)),
+    MU(RP, mu),
     MAP("start", 0, t_road_start),
     {.name = "centerline", .kind = K_CUSTOM, .fn = bind_centerline},
     NUM(RP, half_width, VD_DIM_LENGTH, R_OC(0, 1e4)),

@@ -186,13 +186,15 @@ void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, d
             in->m_ext[k] = sc->external.moment[k];
         }
     }
-    if (closed_loop(sc)) {
+    if (closed_loop(sc) && sc->driver.mode == VD_DRIVER_VEDYNA) {
         closed_loop_inputs(sc, m, ms, dt, in);
         in->throttle = clamp(in->throttle, 0.0, 1.0);
         in->brake_pedal = clamp(in->brake_pedal, 0.0, 1.0);
         return;
     }
-    switch (mp->type) {
+    /* a course driven open loop (driver.mode: open-loop): the tables of the
+     * open-loop driver, the course's cones and monitors */
+    switch (closed_loop(sc) ? VD_MAN_OPEN_LOOP : mp->type) {
     case VD_MAN_ACCELERATION:
         in->throttle = mp->throttle;
         break;
