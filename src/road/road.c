@@ -895,6 +895,16 @@ static void bump_w(double d, double e, double *w, double *dw)
 void vd_road_query(const vd_road *r, double x, double y, int *hint, double *h, double n[3],
                    double *mu, double *s, double *off)
 {
+    /* a level road with one friction: nothing depends on where the point
+     * is, unless the caller asks for the track coordinates */
+    if (r->flat && !s && !off && (!r->p || r->p->n_zones == 0)) {
+        *h = 0.0;
+        n[0] = 0.0;
+        n[1] = 0.0;
+        n[2] = 1.0;
+        *mu = r->p ? r->p->mu : 1.0;
+        return;
+    }
     foot f;
     locate(r, x, y, hint, &f);
     double st = f.s, of = (y - f.y) * f.c - (x - f.x) * f.sn;

@@ -389,8 +389,8 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         cross(W, rho[i], wr);
         for (int k = 0; k < 3; k++)
             vb[k] = V[k] + wr[k] + w->zeta_dot * g->e_dir[i][k];
-        double hgt, st_s, st_r;
-        vd_road_query(m->road, pw[0], pw[1], &m->road_hint[i], &hgt, nw, &mu[i], &st_s, &st_r);
+        double hgt;
+        vd_road_query(m->road, pw[0], pw[1], &m->road_hint[i], &hgt, nw, &mu[i], NULL, NULL);
         if (nw[0] == 0.0 && nw[1] == 0.0) {
             n[0] = R[2][0]; /* level road: the normal in body axes is R^T e_z */
             n[1] = R[2][1];
