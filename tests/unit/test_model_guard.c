@@ -8,50 +8,51 @@
 #include "vdtest/model.h"
 #include "vdtest/road.h"
 
+/* the default car on a flat road, starting at speed v0 */
+static vd_vehicle_params P;
+static vd_road_params RP;
+static vd_road ROAD;
+static vd_model M;
+
+static vd_status setup(double v0, vd_error *err)
+{
+    vd_vehicle_defaults(&P);
+    memset(&RP, 0, sizeof RP);
+    RP.mu = 1.0;
+    vd_road_init(&ROAD, &RP);
+    return vd_model_init(&M, &P, &ROAD, 0, 0, 0, v0, err);
+}
+
 /* wheel hop: omega = sqrt((cz + k_spring + k_bump + 2 c_arb / t^2) / m_u);
  * symplectic Euler needs dt * omega < 2, accuracy asks for < 1 */
 TEST(model_step_size_check)
 {
-    static vd_vehicle_params p;
-    vd_vehicle_defaults(&p);
-    static vd_road_params rp;
-    rp.mu = 1.0;
-    vd_road road;
-    vd_road_init(&road, &rp);
-    static vd_model m;
     vd_error err;
-    CHECK(vd_model_init(&m, &p, &road, 0, 0, 0, 0, &err) == VD_OK);
-    CHECK(vd_model_check_step(&m, 1e-3, &err) == VD_OK);
-    CHECK(vd_model_check_step(&m, 2e-3, &err) == VD_OK);
-    p.tire[0].cz = 5e7;
-    const vd_suspension_params *s = &p.suspension[0];
-    double t = p.track_front;
+    CHECK(setup(0.0, &err) == VD_OK);
+    CHECK(vd_model_check_step(&M, 1e-3, &err) == VD_OK);
+    CHECK(vd_model_check_step(&M, 2e-3, &err) == VD_OK);
+    P.tire[0].cz = 5e7;
+    const vd_suspension_params *s = &P.suspension[0];
+    double t = P.track_front;
     double w = sqrt((5e7 + s->spring_rate + s->bump_stop_rate + 2.0 * s->anti_roll_bar / (t * t)) /
                     s->unsprung_mass);
     double dt_ok = 0.99 / w, dt_bad = 1.01 / w;
-    CHECK(vd_model_check_step(&m, dt_ok, &err) == VD_OK);
-    CHECK(vd_model_check_step(&m, dt_bad, &err) == VD_ERR_DIVERGED);
+    CHECK(vd_model_check_step(&M, dt_ok, &err) == VD_OK);
+    CHECK(vd_model_check_step(&M, dt_bad, &err) == VD_ERR_DIVERGED);
     CHECK_MSG(strstr(err.msg, "front wheel-hop") != NULL, "message: %s", err.msg);
     CHECK_MSG(strstr(err.msg, "needs dt <=") != NULL, "message: %s", err.msg);
 }
 
 TEST(model_nan_guard_names_the_state)
 {
-    static vd_vehicle_params p;
-    vd_vehicle_defaults(&p);
-    static vd_road_params rp;
-    rp.mu = 1.0;
-    vd_road road;
-    vd_road_init(&road, &rp);
-    static vd_model m;
     vd_error err;
     vd_vehicle_inputs in;
     memset(&in, 0, sizeof in);
-    CHECK(vd_model_init(&m, &p, &road, 0, 0, 0, 10.0, &err) == VD_OK);
+    CHECK(setup(10.0, &err) == VD_OK);
     for (int k = 0; k < 10; k++)
-        CHECK(vd_model_step(&m, &in, 1e-3, &err) == VD_OK);
-    m.s.w[2].zeta_dot = NAN; /* a carrier rate goes bad */
-    vd_status st = vd_model_step(&m, &in, 1e-3, &err);
+        CHECK(vd_model_step(&M, &in, 1e-3, &err) == VD_OK);
+    M.s.w[2].zeta_dot = NAN; /* a carrier rate goes bad */
+    vd_status st = vd_model_step(&M, &in, 1e-3, &err);
     CHECK(st == VD_ERR_DIVERGED);
     CHECK_MSG(strstr(err.msg, "t=0.011") != NULL, "message: %s", err.msg);
     CHECK_MSG(strstr(err.msg, "not finite") != NULL, "message: %s", err.msg);
