@@ -35,22 +35,20 @@ typedef struct vd_man_state {
     vd_course course;
     vd_driver_state drv;
     int hint;
-    int in_section, passed_begin, done_closed;
+    int passed_begin;
     double entry_speed, min_speed, max_path_err, lift_time;
     int cone_hit[VD_MAX_CONES];
     int n_hits, last_cone;
     int rolled, off_road;
     double roll_time, roll_station, off_time;
     int roll_cone;
-    int lift_side; /* +1 left wheels lifted, -1 right, 0 none */
     /* where the CG is on the road and the set point there, for the state
      * at time at_t (observe after a step computes it, the next step's
      * inputs reuse it: one projection per step) */
     int at_valid;
     double at_t, at_s, at_r, at_rd, at_drd, at_ddrd, at_cg[3];
-    double lift_since;
     /* speed controller */
-    double v_set, i_speed, throttle_hold;
+    double i_speed, throttle_hold;
     int throttle_frozen;
     /* curvature controller (steady circle) */
     double i_curv;

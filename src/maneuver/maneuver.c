@@ -91,7 +91,6 @@ void vd_man_init(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, dou
     ms->min_speed = 1e30;
     ms->last_cone = -1;
     ms->roll_cone = -1;
-    ms->v_set = sc->maneuver.initial_speed;
     ms->t60 = ms->t100 = ms->t80 = ms->t120 = ms->t402 = NAN;
     ms->t_stop = NAN;
     ms->t_peak = ms->t90 = NAN;
