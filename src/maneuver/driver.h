@@ -48,7 +48,7 @@ typedef struct vd_man_state {
     int at_valid;
     double at_t, at_s, at_r, at_rd, at_drd, at_ddrd, at_cg[3];
     /* speed controller */
-    double i_speed, throttle_hold;
+    double i_speed, throttle_hold, stw_hold;
     int throttle_frozen;
     /* curvature controller (steady circle) */
     double i_curv;

@@ -254,12 +254,12 @@ void vd_man_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms, d
             /* ISO 7975: steady state on the circle at the initial speed */
             in->throttle = speed_control(m, ms, mp->initial_speed, dt);
             in->stw_angle = curvature_control(m, ms, mp->radius, dt);
-            ms->throttle_hold = in->stw_angle;
+            ms->stw_hold = in->stw_angle;
         } else {
             /* steering wheel fixed, throttle released, brake step to the
              * pedal that gives brake_decel on a level road (torque
              * brake_decel m r over max_torque), within brake_ramp */
-            in->stw_angle = ms->throttle_hold;
+            in->stw_angle = ms->stw_hold;
             double pedal = mp->brake_decel * p->mass * m->g.r_static[0] / p->brakes.max_torque;
             in->brake_pedal = ramp(t, mp->brake_start, mp->brake_ramp, clamp(pedal, 0.0, 1.0));
         }
