@@ -63,7 +63,8 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
     double psi = st->ang[2], dpsi = psi - psi_r;
     double u = st->vel[0], v = st->vel[1], rr = st->rate[2];
     /* CG velocity in the road frame (planar) */
-    double vt = u * cos(dpsi) - v * sin(dpsi), vn = u * sin(dpsi) + v * cos(dpsi);
+    double cd = cos(dpsi), sd = sin(dpsi);
+    double vt = u * cd - v * sd, vn = u * sd + v * cd;
     double sdot = vt / (1.0 - kappa * r), rdot = vn;
     if (!ds->started) {
         ds->s_d = s;
@@ -89,8 +90,8 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
         ds->s_d = s;
     }
     /* into body axes */
-    double ax = at * cos(dpsi) + an * sin(dpsi);
-    double ay = -at * sin(dpsi) + an * cos(dpsi);
+    double ax = at * cd + an * sd;
+    double ay = -at * sd + an * cd;
     double mass = p->mass;
     /* single-track decoupling: the rear axle's side force is what the tires
      * give now; the front must supply the rest */

@@ -179,8 +179,9 @@ void vd_course_offset(const vd_course *c, double s, double *r, double *dr, doubl
         if (tau <= 0.0)
             return;
         double t2 = tau * tau, t3 = t2 * tau, t4 = t3 * tau, t5 = t4 * tau;
-        double h = 10 * t3 - 15 * t4 + 6 * t5, dh = 30 * t2 - 60 * t3 + 30 * t4,
-               ddh = 60 * tau - 180 * t2 + 120 * t3;
+        double h, dh, ddh; /* offset basis: the quintic smoothstep */
+        smooth(tau, &h, &dh, &ddh);
+        /* curvature basis: g(0) = g'(0) = g''(0) = g(1) = g'(1) = 0, g''(1) = 1 */
         double gg = 0.5 * t3 - t4 + 0.5 * t5, dg = 1.5 * t2 - 4 * t3 + 2.5 * t4,
                ddg = 3 * tau - 12 * t2 + 10 * t3;
         double cl2 = end_c * L * L;

@@ -781,8 +781,6 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
     }
     for (int c = 0; c < sc->n_criteria; c++) {
         const vd_criterion *cr = &sc->criteria[c];
-        if (strcmp(cr->kpi, "max_pass_speed_kmh") == 0)
-            continue; /* the entry-speed procedure judges it (sim/run.c) */
         double v = NAN;
         int found = 0;
         for (int k = 0; k < res->n_kpis; k++)
@@ -792,8 +790,6 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
             }
         const char *why = NULL;
         char buf[200];
-        size_t len0 = strlen(res->reason);
-        (void)len0;
         if (!found || isnan(v))
             why = "not reached";
         else if (cr->has_min && v < cr->min) {

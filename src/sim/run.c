@@ -271,7 +271,12 @@ static vd_status entry_speed_search(const vd_scenario *sc, const vd_vehicle_para
         if (res->verdict == VD_PASS && sc->maneuver.speeds[i] > best)
             best = sc->maneuver.speeds[i];
     }
-    s2->n_criteria = sc->n_criteria;
+    /* the traced run is judged by the scenario's criteria except the
+     * procedure's own, which is judged below */
+    s2->n_criteria = 0;
+    for (int c = 0; c < sc->n_criteria; c++)
+        if (strcmp(sc->criteria[c].kpi, "max_pass_speed_kmh") != 0)
+            s2->criteria[s2->n_criteria++] = sc->criteria[c];
     s2->maneuver.initial_speed = best > 0 ? best : sc->maneuver.speeds[0];
     st = run_once(s2, veh, opt, res, err, NULL, NULL);
     res->cpu_time_s += cpu;

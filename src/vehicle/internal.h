@@ -31,9 +31,6 @@ double vd_tire_lateral_slip_for(const vd_tire_coef *c, double fz, double mu, dou
 
 /* Pure-slip cornering stiffness dFy/dsy at sy = 0 for load fz [N/rad]. */
 double vd_tire_cornering_stiffness(const vd_tire_params *p, double fz);
-/* Load-dependent characteristic values (forces absolute) at fz and mu. */
-void vd_tire_char(const vd_tire_params *p, double fz, double mu, double out_x[5],
-                  double out_y[5]);
 
 /* ---- powertrain ------------------------------------------------------------ */
 typedef struct vd_drive {

@@ -4,47 +4,6 @@
 
 #include "internal.h"
 
-/* Degressive load law through (Fn, Y1) and (2Fn, Y2): Y = r[2Y1 - Y2/2 -
- * (Y1 - Y2/2) r], r = Fz/Fn; Y1, Y2 absolute. */
-static double degressive(double y1, double y2, double r)
-{
-    return r * (2.0 * y1 - 0.5 * y2 - (y1 - 0.5 * y2) * r);
-}
-
-static double linear(double y1, double y2, double r)
-{
-    return y1 + (y2 - y1) * (r - 1.0);
-}
-
-/* out: {dF0, sM, FM, sS, FS} with forces in N. Road friction scales the
- * peak and sliding forces (mu / mu_nom) but not the initial slope and not
- * the slips: on a slippery road the tire saturates at a lower force with
- * the same stiffness (a flat-topped curve), as measured ice/snow
- * characteristics show; the peak then stays where an ABS slip target of
- * ~0.15 is on its stable side. Where mu > mu_nom the peak force rises and
- * dF0 >= 2 FM/sM may fail: the curve then peaks before sM (still smooth). */
-void vd_tire_char(const vd_tire_params *p, double fz, double mu, double ox[5], double oy[5])
-{
-    double fn = p->fz_nom, r = fz / fn;
-    double ms = mu / p->mu_nom;
-    ox[0] = degressive(p->dfx0_1 * fn, p->dfx0_2 * 2.0 * fn, r);
-    ox[1] = linear(p->sxm_1, p->sxm_2, r);
-    ox[2] = degressive(p->fxm_1 * fn, p->fxm_2 * 2.0 * fn, r) * ms;
-    ox[3] = linear(p->sxs_1, p->sxs_2, r);
-    ox[4] = degressive(p->fxs_1 * fn, p->fxs_2 * 2.0 * fn, r) * ms;
-    oy[0] = degressive(p->dfy0_1 * fn, p->dfy0_2 * 2.0 * fn, r);
-    oy[1] = linear(p->sym_1, p->sym_2, r);
-    oy[2] = degressive(p->fym_1 * fn, p->fym_2 * 2.0 * fn, r) * ms;
-    oy[3] = linear(p->sys_1, p->sys_2, r);
-    oy[4] = degressive(p->fys_1 * fn, p->fys_2 * 2.0 * fn, r) * ms;
-}
-
-double vd_tire_cornering_stiffness(const vd_tire_params *p, double fz)
-{
-    double r = fz / p->fz_nom;
-    return degressive(p->dfy0_1 * p->fz_nom, p->dfy0_2 * 2.0 * p->fz_nom, r);
-}
-
 /* Characteristic curve F(s) and the global slope F/s. */
 static double tmeasy_curve(double s, double df0, double sm, double fm, double ss, double fs,
                            double *slope)
@@ -124,6 +83,15 @@ static void combined(const double cx[5], const double cy[5], double nl0, double 
     out->mz = -len * nl * out->fy;
 }
 
+/* Load laws through (Fn, Y1) and (2 Fn, Y2), as polynomials in Fz:
+ * degressive Y = r [2 Y1 - Y2/2 - (Y1 - Y2/2) r], r = Fz/Fn, linear
+ * Y = Y1 + (Y2 - Y1)(r - 1). Road friction scales the peak and sliding
+ * forces (mu / mu_nom) but not the initial slope and not the slips: on a
+ * slippery road the tire saturates at a lower force with the same
+ * stiffness (a flat-topped curve), as measured ice/snow characteristics
+ * show; the peak then stays where an ABS slip target of ~0.15 is on its
+ * stable side. Where mu > mu_nom the peak force rises and dF0 >= 2 FM/sM
+ * may fail: the curve then peaks before sM (still smooth). */
 void vd_tire_prepare(const vd_tire_params *p, vd_tire_coef *c)
 {
     double fn = p->fz_nom;
@@ -213,4 +181,11 @@ double vd_tire_lateral_slip_for(const vd_tire_coef *c, double fz, double mu, dou
     if (sy > sm)
         sy = sm;
     return fy > 0 ? sy : -sy;
+}
+
+double vd_tire_cornering_stiffness(const vd_tire_params *p, double fz)
+{
+    vd_tire_coef c;
+    vd_tire_prepare(p, &c);
+    return deg_law(&c, 3, fz);
 }

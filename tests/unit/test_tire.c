@@ -123,3 +123,50 @@ TEST(tire_aligning_torque)
     vd_tire_steady(&t, t.fz_nom, 1.0, 0.0, 0.9, &f);
     CHECK_NEAR(f.mz, 0.0, 1e-9);
 }
+
+/* The driver's inverse of the pure-lateral characteristic: the slip it
+ * returns gives back the asked force through the forward model (a round
+ * trip, accurate to round-off below the peak), and beyond the peak it
+ * saturates at the peak slip sym. Also at a load far above 2 Fn, where
+ * the load laws are held at their vertex. */
+TEST(tire_lateral_inverse)
+{
+    vd_tire_params t = generic();
+    vd_tire_coef c;
+    vd_tire_prepare(&t, &c);
+    const double loads[] = {0.5 * t.fz_nom, t.fz_nom, 1.7 * t.fz_nom, 4.0 * t.fz_nom};
+    for (int l = 0; l < 4; l++) {
+        double fz = loads[l];
+        vd_tire_force pk;
+        /* the peak force at this load, by a scan of the forward model */
+        double fpk = 0.0, spk = 0.0;
+        for (double s = 0.0; s < 1.0; s += 1e-4) {
+            vd_tire_steady_c(&c, fz, 1.0, 0.0, s, &pk);
+            if (pk.fy > fpk) {
+                fpk = pk.fy;
+                spk = s;
+            }
+        }
+        for (double frac = -0.95; frac <= 0.951; frac += 0.05) {
+            double want = frac * fpk;
+            double sy = vd_tire_lateral_slip_for(&c, fz, 1.0, want);
+            vd_tire_force f;
+            vd_tire_steady_c(&c, fz, 1.0, 0.0, sy, &f);
+            CHECK_MSG(fabs(f.fy - want) <= 1e-6 * fpk, "fz %.0f: asked %.3f N, got %.3f N (sy %.5f)",
+                      fz, want, f.fy, sy);
+        }
+        /* beyond the peak: the peak slip (the scan's, to its step) */
+        double sat = vd_tire_lateral_slip_for(&c, fz, 1.0, 2.0 * fpk);
+        CHECK_NEAR(sat, spk, 2e-4);
+        CHECK_NEAR(vd_tire_lateral_slip_for(&c, fz, 1.0, -2.0 * fpk), -sat, 1e-15);
+    }
+    /* on ice (mu 0.1) the same force needs more slip than on dry asphalt,
+     * and vanishing forces the same (mu does not scale the initial slope):
+     * the slips differ by the curve's bend, ~ sigma (a_ice - a_dry) with
+     * a = dF0 sM / FM - 2 (0.7 dry, 27 on ice): 2.5e-5 at 0.01 N */
+    double s_dry = vd_tire_lateral_slip_for(&c, t.fz_nom, 1.0, 300.0);
+    double s_ice = vd_tire_lateral_slip_for(&c, t.fz_nom, 0.1, 300.0);
+    CHECK(s_ice > s_dry);
+    CHECK_REL(vd_tire_lateral_slip_for(&c, t.fz_nom, 0.1, 0.01),
+              vd_tire_lateral_slip_for(&c, t.fz_nom, 1.0, 0.01), 1e-4);
+}
