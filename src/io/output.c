@@ -12,9 +12,10 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include "vdtest/io.h"
+
+#include "gzenc.h"
 
 /* ---- helpers ----------------------------------------------------------------- */
 
@@ -145,39 +146,20 @@ vd_status vd_mkdir_p(const char *dir, vd_error *err)
 
 /* ---- trace --------------------------------------------------------------------- */
 
-/* Rows are formatted into buf and handed to write(2) / gzwrite() in chunks
- * of about TRACE_CHUNK bytes. With the fixed per-signal resolutions of the
- * simulator's traces (vd_trace_set_decimals) the text is shorter (-46 %)
- * and gzip level 1 with the run-length strategy ("wb1R") compresses a
- * 40-column trace at ~125 MB/s vs ~70 MB/s for the default strategy
- * (ratio 2.3 vs 3.7; measured on accel-full-throttle, 4000 rows): the
- * cheaper stream wins, golden traces are decimated anyway.
- * Earlier measurements with 7-significant-digit text, which is nearly random:
- * string matching finds little and the entropy coding does most of the
- * work, so gzip level 1 with the Huffman-only strategy ("wb1h") is the
- * cheapest gzip that still halves the file. Measured with `vdtest bench`
- * (step-steer-80, 601 rows of 58 columns, ~575 bytes per row as CSV), extra
- * CPU per run for the trace including open, fsync and rename:
- *   gzip level 1, Huffman only, 32 KiB chunks   ~3.9 ms   ~275 bytes/row
- *   gzip level 1, Huffman only, 256 KiB chunks  ~4.9 ms
- *   gzip level 1 (default strategy)             ~5.6 ms   ~225 bytes/row
- *   gzip level 2                                ~6.3 ms   ~220 bytes/row
- * (level 6: ~5x level 1; raw deflate() with our own buffers instead of
- * gzwrite: no faster; a 512-byte window: much slower.) Small chunks keep the
- * buffers in the heap that is reused from run to run instead of fresh
- * mmap'ed pages. */
+/* Rows are formatted into buf and handed to write(2) — or, for csv.gz, to
+ * the literal-only gzip coder (gzenc.h) — in chunks of about TRACE_CHUNK
+ * bytes, one deflate block each. With the fixed per-signal resolutions of
+ * the simulator's traces (vd_trace_set_decimals) the text is short and its
+ * digits nearly random: entropy coding is what compresses it. Measured with
+ * callgrind on the iso-slalom-55 trace (1794 rows, 264 bytes per row):
+ *   zlib deflate level 1, Z_RLE          ~23,600 instructions/row, 45.1 %
+ *   gzenc (literal-only dynamic blocks)   ~3,000 instructions/row, 45.0 %
+ * (earlier: zlib level 1 default strategy ~1.8x slower than Z_RLE, level 6
+ * ~5x.) Small chunks keep the buffers in the heap that is reused from run to
+ * run instead of fresh mmap'ed pages. */
 #ifndef TRACE_CHUNK /* overridable for measurements only */
 #define TRACE_CHUNK (32 * 1024)
 #endif
-/* zlib deflate, gzip wrapper, level 1, Z_RLE, full 32 KiB window (a small
- * window makes zlib slide it every few hundred bytes: 3x slower); its
- * memory (~270 KiB) comes from an arena touched at open. Measured on the
- * 40-column accel-full-throttle trace: 0.7 us per row to format, 1.7 us
- * to compress. */
-#define TRACE_ZWBITS 15
-#define TRACE_ZMEM 8
-#define TRACE_ZOUT (32 * 1024)
-#define TRACE_ZARENA (384 * 1024)
 
 struct vd_trace {
     char *path;     /* final name */
@@ -185,10 +167,8 @@ struct vd_trace {
     vd_format fmt;
     int ncols;
     int fd;         /* the temporary file (kept open for fsync) */
-    z_stream *zs;   /* gzip stream (csv.gz only) */
-    unsigned char *zout; /* compressed output buffer */
-    char *arena;    /* zlib's memory, allocated and touched at open */
-    size_t arena_cap, arena_used;
+    vd_gzenc gz;    /* csv.gz: the coder's state */
+    unsigned char *zout; /* csv.gz: compressed output of one chunk */
     char *buf;
     size_t len;     /* bytes pending in buf */
     size_t cap;
@@ -197,60 +177,19 @@ struct vd_trace {
     int *decimals;  /* per column, NULL: 7 significant digits everywhere */
 };
 
-/* zlib allocates from the trace's arena: one block made and touched (page
- * faults taken) when the trace opens, so the run loop pays none. */
-static voidpf arena_alloc(voidpf opaque, uInt items, uInt size)
-{
-    vd_trace *t = opaque;
-    size_t n = ((size_t)items * size + 63) & ~(size_t)63;
-    if (t->arena_used + n > t->arena_cap)
-        return Z_NULL;
-    void *p = t->arena + t->arena_used;
-    t->arena_used += n;
-    return p;
-}
-
-static void arena_free(voidpf opaque, voidpf p)
-{
-    (void)opaque;
-    (void)p; /* the arena goes as a whole */
-}
-
-/* Run deflate over `in` (n bytes; NULL with Z_FINISH) and write what it
- * produces. */
-static int z_push(vd_trace *t, const char *in, size_t n, int flush)
-{
-    z_stream *zs = t->zs;
-    zs->next_in = (Bytef *)(uintptr_t)in;
-    zs->avail_in = (uInt)n;
-    for (;;) {
-        zs->next_out = t->zout;
-        zs->avail_out = TRACE_ZOUT;
-        int rc = deflate(zs, flush);
-        if (rc == Z_STREAM_ERROR)
-            return -1;
-        size_t have = TRACE_ZOUT - zs->avail_out;
-        if (have && write_all(t->fd, (const char *)t->zout, have) != 0)
-            return -2;
-        if (flush == Z_FINISH ? rc == Z_STREAM_END : zs->avail_in == 0 && zs->avail_out != 0)
-            return 0;
-    }
-}
-
-static vd_status trace_flush(vd_trace *t, vd_error *err)
+/* Hand buf to the file: as it is, or as one gzip block (`last` ends the
+ * gzip member). */
+static vd_status trace_flush(vd_trace *t, int last, vd_error *err)
 {
     if (t->failed)
         return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "an earlier write failed");
-    if (t->len == 0)
-        return VD_OK;
-    if (t->zs) {
-        int rc = z_push(t, t->buf, t->len, Z_NO_FLUSH);
-        if (rc != 0) {
-            t->failed = 1;
-            return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "%s",
-                                rc == -2 ? strerror(errno) : "deflate failed");
-        }
-    } else if (write_all(t->fd, t->buf, t->len) != 0) {
+    const char *data = t->buf;
+    size_t n = t->len;
+    if (t->zout) {
+        n = vd_gzenc_block(&t->gz, (const unsigned char *)t->buf, t->len, last, t->zout);
+        data = (const char *)t->zout;
+    }
+    if (n > 0 && write_all(t->fd, data, n) != 0) {
         t->failed = 1;
         return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "write failed: %s", strerror(errno));
     }
@@ -280,11 +219,7 @@ static void put_field(vd_trace *t, const char *s)
 
 static void trace_free(vd_trace *t)
 {
-    if (t->zs)
-        deflateEnd(t->zs);
-    free(t->zs);
     free(t->zout);
-    free(t->arena);
     free(t->decimals);
     free(t->buf);
     free(t->tmp);
@@ -338,26 +273,16 @@ vd_status vd_trace_open(vd_trace **out, const char *path, vd_format fmt, int nco
     /* the row buffer is touched now, not in the run loop */
     memset(t->buf, 0, t->cap);
     if (fmt == VD_FMT_CSV_GZ) {
-        t->arena_cap = TRACE_ZARENA;
-        t->zs = calloc(1, sizeof *t->zs);
-        t->zout = malloc(TRACE_ZOUT);
-        t->arena = malloc(t->arena_cap);
-        if (!t->zs || !t->zout || !t->arena) {
+        t->zout = malloc(vd_gzenc_bound(t->cap));
+        if (!t->zout) {
             st = vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
             vd_trace_abort(t);
             return st;
         }
-        memset(t->arena, 0, t->arena_cap);
-        memset(t->zout, 0, TRACE_ZOUT);
-        t->zs->zalloc = arena_alloc;
-        t->zs->zfree = arena_free;
-        t->zs->opaque = t;
-        /* gzip wrapper (windowBits + 16), level 1, run-length strategy */
-        if (deflateInit2(t->zs, 1, Z_DEFLATED, TRACE_ZWBITS + 16, TRACE_ZMEM, Z_RLE) != Z_OK) {
-            free(t->zs);
-            t->zs = NULL;
-            st = vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0,
-                              "cannot start gzip stream: zlib out of memory");
+        memset(t->zout, 0, vd_gzenc_bound(t->cap));
+        size_t h = vd_gzenc_begin(&t->gz, t->zout);
+        if (write_all(t->fd, (const char *)t->zout, h) != 0) {
+            st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "write failed: %s", strerror(errno));
             vd_trace_abort(t);
             return st;
         }
@@ -374,7 +299,7 @@ vd_status vd_trace_open(vd_trace **out, const char *path, vd_format fmt, int nco
         put_field(t, units ? units[i] : NULL);
     }
     t->buf[t->len++] = '\n';
-    if (t->len + t->row_max > TRACE_CHUNK && (st = trace_flush(t, err)) != VD_OK) {
+    if (t->len + t->row_max > TRACE_CHUNK && (st = trace_flush(t, 0, err)) != VD_OK) {
         vd_trace_abort(t);
         return st;
     }
@@ -411,25 +336,16 @@ vd_status vd_trace_row(vd_trace *t, const double *vals, vd_error *err)
     p[-1] = '\n';
     t->len = (size_t)(p - t->buf);
     if (t->len + t->row_max > TRACE_CHUNK)
-        return trace_flush(t, err);
+        return trace_flush(t, 0, err);
     return VD_OK;
 }
 
 vd_status vd_trace_commit(vd_trace *t, vd_error *err)
 {
-    vd_status st = trace_flush(t, err);
+    vd_status st = trace_flush(t, 1, err);
     if (st != VD_OK) {
         vd_trace_abort(t);
         return st;
-    }
-    if (t->zs) {
-        int rc = z_push(t, NULL, 0, Z_FINISH); /* end of the deflate stream + gzip trailer */
-        if (rc != 0) {
-            st = vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "%s",
-                              rc == -2 ? strerror(errno) : "deflate failed");
-            vd_trace_abort(t);
-            return st;
-        }
     }
     const char *what = "fsync";
     if (fsync(t->fd) != 0)
