@@ -38,6 +38,10 @@ typedef struct vd_driver_state {
     double stw_raw;    /* last steering-wheel angle before the rack-lag lead */
     int have_raw;
     int hint;          /* road segment hint */
+    int every, count;  /* the law runs every `every` steps (period = every dt) */
+    double period;     /* its sample period [s] */
+    int had_pedals;    /* control_speed at the last step */
+    double want_stw, want_thr, want_brk; /* the law's last output, before limits */
     int n_delay, head; /* delay line of commands */
     double buf[VD_DRIVER_DELAY_MAX][3];
     /* diagnostics of the last step */

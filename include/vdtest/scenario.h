@@ -56,6 +56,7 @@ typedef struct vd_driver_params {
     double max_stw_rate;  /* steering-wheel rate limit [rad/s] */
     double max_pedal_rate; /* throttle/brake pedal rate limit [1/s] */
     double delay;         /* reaction/transport delay of the commands [s] */
+    double sample_time;   /* the control law's sample period [s] (0: every step) */
     int online_speed;     /* 1: speed set point from path curvature and mu */
     double ay_fraction;   /* online speed: use this fraction of mu*g [-] */
     vd_throttle_mode throttle_mode;

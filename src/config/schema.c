@@ -1476,6 +1476,7 @@ static const cfg_key driver_keys[] = {
     NUM(DRP, max_stw_rate, VD_DIM_ANGVEL, R_OC(0, 100)),
     NUM(DRP, max_pedal_rate, VD_DIM_FREQ, R_OC(0, 1000)),
     NUM(DRP, delay, VD_DIM_TIME, R_CC(0, 0.4)),
+    NUM(DRP, sample_time, VD_DIM_TIME, R_CC(0, 0.05)),
     {.name = "online_speed", .kind = K_BOOL, .off = offsetof(DRP, online_speed)},
     NUM(DRP, ay_fraction, VD_DIM_NONE, R_OC(0, 1.5)),
     {.name = "throttle",

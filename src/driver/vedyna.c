@@ -28,6 +28,9 @@ void vd_driver_init(const vd_driver_params *dp, double dt, vd_driver_state *ds)
     memset(ds, 0, sizeof *ds);
     int n = (int)lround(dp->delay / dt);
     ds->n_delay = n < 0 ? 0 : (n > VD_DRIVER_DELAY_MAX ? VD_DRIVER_DELAY_MAX : n);
+    long k = lround(dp->sample_time / dt);
+    ds->every = k < 1 ? 1 : (k > 1000 ? 1000 : (int)k);
+    ds->period = ds->every * dt;
 }
 
 /* Engine torque for a wanted shaft force, through gear, final drive,
@@ -50,9 +53,11 @@ static double throttle_for(const vd_model *m, double fx)
     return clamp((te - drag) / (full - drag), 0.0, 1.0);
 }
 
-void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_model *m,
-                    const vd_driver_target *tg, double dt, vd_driver_state *ds,
-                    vd_vehicle_inputs *in)
+/* The control law, once per sample period T: the wanted steering-wheel
+ * angle and (when the driver has the pedals) throttle and brake. */
+static void driver_law(const vd_driver_params *dp, const vd_road *road, const vd_model *m,
+                       const vd_driver_target *tg, double T, vd_driver_state *ds,
+                       const vd_vehicle_inputs *in)
 {
     const vd_vehicle_params *p = m->p;
     const vd_vehicle_state *st = &m->s;
@@ -81,7 +86,7 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
     /* longitudinal: the set point runs at the speed set point */
     double at = 0.0;
     if (tg->control_speed) {
-        ds->s_d += tg->v * dt;
+        ds->s_d += tg->v * T;
         /* a car that cannot keep up does not wind the set point up */
         ds->s_d = clamp(ds->s_d, s - 5.0, s + 5.0);
         double wl = dp->omega_lon, zl = dp->zeta_lon;
@@ -145,9 +150,34 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
     {
         double raw = stw;
         if (ds->have_raw)
-            stw += p->steering.time_constant * (raw - ds->stw_raw) / dt;
+            stw += p->steering.time_constant * (raw - ds->stw_raw) / T;
         ds->stw_raw = raw;
         ds->have_raw = 1;
+    }
+    ds->want_stw = stw;
+    ds->want_thr = thr;
+    ds->want_brk = brk;
+    ds->s = s;
+    ds->r = r;
+    ds->r_d = tg->r;
+    ds->ds = sdot;
+    ds->dr = rdot;
+}
+
+void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_model *m,
+                    const vd_driver_target *tg, double dt, vd_driver_state *ds,
+                    vd_vehicle_inputs *in)
+{
+    /* the law runs at its sample rate (and at once when it takes or gives
+     * up the pedals); limits and delay act every step on what it wants */
+    if (ds->count % ds->every == 0 || tg->control_speed != ds->had_pedals)
+        driver_law(dp, road, m, tg, ds->period, ds, in);
+    ds->count++;
+    ds->had_pedals = tg->control_speed;
+    double stw = ds->want_stw, thr = in->throttle, brk = in->brake_pedal;
+    if (tg->control_speed) {
+        thr = ds->want_thr;
+        brk = ds->want_brk;
     }
     /* a driver's limits */
     stw = clamp(stw, -dp->max_stw_angle, dp->max_stw_angle);
@@ -176,9 +206,4 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
         in->throttle = thr;
         in->brake_pedal = brk;
     }
-    ds->s = s;
-    ds->r = r;
-    ds->r_d = tg->r;
-    ds->ds = sdot;
-    ds->dr = rdot;
 }

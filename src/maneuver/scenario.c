@@ -51,6 +51,10 @@ void vd_scenario_defaults(vd_scenario *s)
     d->max_stw_rate = 1000.0 * 3.14159265358979323846 / 180.0;
     d->max_pedal_rate = 10.0;
     d->delay = 0.0;
+    /* 200 Hz: a driver's closed loop crosses over near 0.5 Hz (omega 3
+     * rad/s); a zero-order hold of 5 ms adds ~2.5 ms of lag there (0.4 deg
+     * of phase) and costs a fifth of the law's work */
+    d->sample_time = 0.005;
     d->online_speed = 0;
     d->ay_fraction = 0.8;
     d->throttle_mode = VD_THROTTLE_CONTROL;
