@@ -4,6 +4,7 @@
 
 #include "../vehicle/internal.h"
 #include "vdtest/driver.h"
+#include "vdtest/vmath.h"
 
 #define G_ACC 9.80665
 
@@ -68,7 +69,8 @@ static void driver_law(const vd_driver_params *dp, const vd_road *road, const vd
     double psi = st->ang[2], dpsi = psi - psi_r;
     double u = st->vel[0], v = st->vel[1], rr = st->rate[2];
     /* CG velocity in the road frame (planar) */
-    double cd = cos(dpsi), sd = sin(dpsi);
+    double cd, sd;
+    vd_sincos(dpsi, &sd, &cd);
     double vt = u * cd - v * sd, vn = u * sd + v * cd;
     double sdot = vt / (1.0 - kappa * r), rdot = vn;
     if (!ds->started) {

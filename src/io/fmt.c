@@ -380,61 +380,39 @@ int vd_fmt_fixed(char *buf, double v, int decimals)
         return vd_fmt_double(buf, v);
     /* round half away from zero (as llround, without the libm call) */
     long long q = (long long)(sv >= 0.0 ? sv + 0.5 : sv - 0.5);
-    static const unsigned long long ipow10[] = {1ULL,      10ULL,      100ULL,      1000ULL,
-                                                 10000ULL,  100000ULL,  1000000ULL,  10000000ULL,
-                                                 100000000ULL, 1000000000ULL};
     int neg = q < 0;
-    unsigned long long u = neg ? (unsigned long long)(-q) : (unsigned long long)q;
-    unsigned long long ip = u / ipow10[decimals], fp = u % ipow10[decimals];
-    int nd = decimals;
-    if (fp == 0)
-        nd = 0;
-    else
-        while (fp % 10 == 0) { /* trailing zeros of the fraction */
-            fp /= 10;
-            nd--;
-        }
+    unsigned long long u = neg ? 0ULL - (unsigned long long)q : (unsigned long long)q;
+    /* all digits of |q|, two at a time from the end (division by the
+     * constant 100 only: no division by a variable power of ten) */
+    char tmp[32];
+    char *e = tmp + sizeof tmp, *w = e;
+    while (u >= 100) {
+        unsigned d = (unsigned)(u % 100);
+        u /= 100;
+        w -= 2;
+        memcpy(w, digit_pairs + 2 * d, 2);
+    }
+    if (u >= 10) {
+        w -= 2;
+        memcpy(w, digit_pairs + 2 * u, 2);
+    } else {
+        *--w = (char)('0' + (int)u);
+    }
+    /* at least one integer digit: "0.005" */
+    while (e - w <= decimals)
+        *--w = '0';
+    int nd = (int)(e - w), ni = nd - decimals, nf = decimals;
+    while (nf > 0 && w[ni + nf - 1] == '0') /* trailing zeros of the fraction */
+        nf--;
     char *p = buf;
-    if (neg && (ip != 0 || nd != 0))
-        *p++ = '-'; /* no "-0" */
-    /* integer digits, written backwards from their end */
-    int ni = 1;
-    for (unsigned long long x = ip; x >= 10; x /= 10)
-        ni++;
-    char *e = p + ni;
-    for (char *w = e; ip >= 100;) {
-        unsigned d = (unsigned)(ip % 100);
-        ip /= 100;
-        *--w = digit_pairs[2 * d + 1];
-        *--w = digit_pairs[2 * d];
-        if (ip < 100) {
-            if (ip >= 10) {
-                *--w = digit_pairs[2 * ip + 1];
-                *--w = digit_pairs[2 * ip];
-            } else {
-                *--w = (char)('0' + (int)ip);
-            }
-            ip = 0;
-            break;
-        }
-    }
-    if (ni <= 2 && ip < 100) {
-        if (ni == 2) {
-            p[0] = digit_pairs[2 * ip];
-            p[1] = digit_pairs[2 * ip + 1];
-        } else {
-            p[0] = (char)('0' + (int)ip);
-        }
-    }
-    p = e;
-    if (nd > 0) {
+    if (neg)
+        *p++ = '-'; /* q != 0 here: a value that rounds to 0 prints "0" */
+    memcpy(p, w, (size_t)ni);
+    p += ni;
+    if (nf > 0) {
         *p++ = '.';
-        char *w = p + nd;
-        for (int i = 0; i < nd; i++) {
-            *--w = (char)('0' + (int)(fp % 10));
-            fp /= 10;
-        }
-        p += nd;
+        memcpy(p, w + ni, (size_t)nf);
+        p += nf;
     }
     return (int)(p - buf);
 }

@@ -247,9 +247,19 @@ size_t vd_gzenc_block(vd_gzenc *z, const unsigned char *in, size_t n, int last,
         z->crc = (uint32_t)crc32(z->crc, in, (uInt)n);
         z->isize += (uint32_t)n;
 
-        uint32_t freq[NLIT] = {0};
-        for (size_t i = 0; i < n; i++)
-            freq[in[i]]++;
+        /* four histograms: consecutive equal bytes do not wait on each other */
+        uint32_t h4[4][256] = {{0}}, freq[NLIT];
+        size_t i4 = 0;
+        for (; i4 + 4 <= n; i4 += 4) {
+            h4[0][in[i4]]++;
+            h4[1][in[i4 + 1]]++;
+            h4[2][in[i4 + 2]]++;
+            h4[3][in[i4 + 3]]++;
+        }
+        for (; i4 < n; i4++)
+            h4[0][in[i4]]++;
+        for (int c = 0; c < 256; c++)
+            freq[c] = h4[0][c] + h4[1][c] + h4[2][c] + h4[3][c];
         freq[256] = 1;
         uint8_t lens[NLIT + NDIST];
         uint16_t code[NLIT];
@@ -295,15 +305,38 @@ size_t vd_gzenc_block(vd_gzenc *z, const unsigned char *in, size_t n, int last,
                     put(&w, s.extra[i], cl_extra_bits[s.sym[i]]);
             }
             /* the data: code and length in one word per byte value; two
-             * codes (at most 30 bits) join fewer than 32 pending: 64 bits never
-             * overflow */
+             * codes (at most 30 bits), or four of at most 8 bits, join fewer
+             * than 32 pending: 64 bits never overflow */
             uint32_t tab[256];
             for (int i = 0; i < 256; i++)
                 tab[i] = (uint32_t)code[i] | (uint32_t)lens[i] << 16;
             uint64_t b = w.b;
             int nb = w.n;
             unsigned char *o = w.o;
+            int longest = 0;
+            for (int c = 0; c < 256; c++)
+                longest = lens[c] > longest ? lens[c] : longest;
             size_t i = 0;
+            if (longest <= 8) { /* the usual case for text: four codes per check */
+                for (; i + 3 < n; i += 4) {
+                    uint32_t e0 = tab[in[i]], e1 = tab[in[i + 1]];
+                    uint32_t e2 = tab[in[i + 2]], e3 = tab[in[i + 3]];
+                    b |= (uint64_t)(e0 & 0xffffu) << nb;
+                    nb += (int)(e0 >> 16);
+                    b |= (uint64_t)(e1 & 0xffffu) << nb;
+                    nb += (int)(e1 >> 16);
+                    b |= (uint64_t)(e2 & 0xffffu) << nb;
+                    nb += (int)(e2 >> 16);
+                    b |= (uint64_t)(e3 & 0xffffu) << nb;
+                    nb += (int)(e3 >> 16);
+                    if (nb >= 32) {
+                        put32le(o, (uint32_t)b);
+                        o += 4;
+                        b >>= 32;
+                        nb -= 32;
+                    }
+                }
+            }
             for (; i + 1 < n; i += 2) { /* two codes (<= 30 bits) per check */
                 uint32_t e0 = tab[in[i]], e1 = tab[in[i + 1]];
                 b |= (uint64_t)(e0 & 0xffffu) << nb;

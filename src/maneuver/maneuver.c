@@ -7,6 +7,7 @@
 
 #include "driver.h"
 #include "vdtest/maneuver.h"
+#include "vdtest/vmath.h"
 
 #define G_ACC 9.80665
 #define DEG (180.0 / 3.14159265358979323846)
@@ -298,7 +299,9 @@ static int rollover_check(const vd_scenario *sc, const vd_model *m, vd_man_state
         ms->lift_time += dt;
     double cg[3];
     vd_model_cg(m, cg);
-    double psi = m->s.ang[2], nx = -sin(psi), ny = cos(psi); /* car's left */
+    double nx, ny; /* the car's left */
+    vd_sincos(m->s.ang[2], &nx, &ny);
+    nx = -nx;
     int a = left ? VD_FR : VD_FL, b = left ? VD_RR : VD_RL;  /* the loaded side */
     double px = 0.5 * (o->w[a].contact[0] + o->w[b].contact[0]);
     double py = 0.5 * (o->w[a].contact[1] + o->w[b].contact[1]);
@@ -341,7 +344,8 @@ static int closed_loop_observe(const vd_scenario *sc, const vd_model *m, vd_man_
         return 1;
     }
     /* cones: the footprint (overall length and width about the CG) */
-    double psi = m->s.ang[2], cp = cos(psi), sp = sin(psi);
+    double cp, sp;
+    vd_sincos(m->s.ang[2], &sp, &cp);
     double xf = p->cg_to_front_axle + p->dimensions.front_overhang;
     double xr = -(p->wheelbase - p->cg_to_front_axle) - p->dimensions.rear_overhang;
     double hw = 0.5 * p->dimensions.width, rc = sc->maneuver.cone_radius;

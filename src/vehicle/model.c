@@ -23,6 +23,7 @@
 
 #include "internal.h"
 #include "vdtest/model.h"
+#include "vdtest/vmath.h"
 
 #define G_ACC 9.80665
 
@@ -42,9 +43,10 @@ static inline double dot(const double a[3], const double b[3])
  * pitch (optional output). */
 static void rotation_trig(const double ang[3], double R[3][3], double trig[4])
 {
-    double sf = sin(ang[0]), cf = cos(ang[0]);
-    double st = sin(ang[1]), ct = cos(ang[1]);
-    double sp = sin(ang[2]), cp = cos(ang[2]);
+    double sf, cf, st, ct, sp, cp;
+    vd_sincos(ang[0], &sf, &cf);
+    vd_sincos(ang[1], &st, &ct);
+    vd_sincos(ang[2], &sp, &cp);
     if (trig) {
         trig[0] = sf;
         trig[1] = cf;

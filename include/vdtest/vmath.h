@@ -1,0 +1,83 @@
+/* vdtest — sine and cosine for the step's hot path.
+ *
+ * Why not libm: glibc's sincos costs ~115 instructions per call here
+ * (callgrind), and the step takes four a step (the body's three Euler
+ * angles, the heading for the monitors); this costs ~50. It also makes the
+ * traces independent of the libm version, whose transcendental functions may
+ * differ in the last bit from release to release (REFERENCE.md s.8).
+ *
+ * Method: x = k pi/2 + r with |r| <= pi/4 (Cody-Waite: pi/2 split into two
+ * 33-bit parts, exact products for |k| < 2^20, and a third part), then the
+ * Taylor series of sin r to r^17 and of cos r to r^18: the first omitted
+ * terms are below (pi/4)^19/19! = 9e-20 and (pi/4)^20/20! = 3e-21, far below
+ * half an ulp; the error is the rounding of the evaluation, about one ulp
+ * (tests/unit/test_vmath.c measures it against libm). |x| >= 1e5 (rare:
+ * 16,000 turns) and non-finite x go to libm. */
+#ifndef VDTEST_VMATH_H
+#define VDTEST_VMATH_H
+
+#include <math.h>
+
+static inline void vd_sincos(double x, double *sinx, double *cosx)
+{
+    if (!(fabs(x) < 1.0e5)) {
+        *sinx = sin(x);
+        *cosx = cos(x);
+        return;
+    }
+    if (x == 0.0) { /* sin(-0) = -0, which r + r z p would lose */
+        *sinx = x;
+        *cosx = 1.0;
+        return;
+    }
+    double r = x;
+    long q = 0;
+    if (fabs(x) > 0x1.921fb54442d18p-1) {              /* pi/4 */
+        double k = x * 0x1.45f306dc9c883p-1 + 0x1.8p52; /* 2/pi; the add rounds */
+        k -= 0x1.8p52;                                  /* to the nearest integer */
+        q = (long)k;
+        r = ((x - k * 0x1.921fb54400000p+0) - k * 0x1.0b4611a600000p-34) -
+            k * 0x1.3198a2e037073p-69;
+    }
+    double z = r * r;
+    double ps = -1.0 / 6.0 +
+                z * (1.0 / 120.0 +
+                     z * (-1.0 / 5040.0 +
+                          z * (1.0 / 362880.0 +
+                               z * (-1.0 / 39916800.0 +
+                                    z * (1.0 / 6227020800.0 +
+                                         z * (-1.0 / 1307674368000.0 +
+                                              z * (1.0 / 355687428096000.0)))))));
+    double pc = 1.0 / 24.0 +
+                z * (-1.0 / 720.0 +
+                     z * (1.0 / 40320.0 +
+                          z * (-1.0 / 3628800.0 +
+                               z * (1.0 / 479001600.0 +
+                                    z * (-1.0 / 87178291200.0 +
+                                         z * (1.0 / 20922789888000.0 +
+                                              z * (-1.0 / 6402373705728000.0)))))));
+    double s = r + r * z * ps;
+    /* 1 - z/2 + z^2 pc, with the rounding of 1 - z/2 carried */
+    double hz = 0.5 * z, w = 1.0 - hz;
+    double c = w + (((1.0 - w) - hz) + z * z * pc);
+    switch ((q + (1L << 40)) & 3) { /* offset keeps the quadrant arithmetic non-negative */
+    case 0:
+        *sinx = s;
+        *cosx = c;
+        break;
+    case 1:
+        *sinx = c;
+        *cosx = -s;
+        break;
+    case 2:
+        *sinx = -s;
+        *cosx = -c;
+        break;
+    default:
+        *sinx = -c;
+        *cosx = s;
+        break;
+    }
+}
+
+#endif
