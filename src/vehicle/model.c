@@ -159,7 +159,7 @@ static int mass_factor(vd_model *m)
     M6[3][3] = I->roll;
     M6[4][4] = I->pitch;
     M6[5][5] = I->yaw;
-    M6[3][5] = M6[5][3] = -I->xz;
+    M6[5][3] = -I->xz;
     for (int k = 0; k < 3; k++)
         M6[k][k] = p->mass;
     for (int i = 0; i < VD_NWHEEL; i++) {
@@ -171,11 +171,12 @@ static int mass_factor(vd_model *m)
         /* V-W coupling -m [rho]x and the carriers' inertia about the CG */
         double S[3][3] = {{0, -r[2], r[1]}, {r[2], 0, -r[0]}, {-r[1], r[0], 0}};
         double r2 = dot(r, r);
+        /* only the lower triangle: all chol6_factor reads */
         for (int a = 0; a < 3; a++)
             for (int b = 0; b < 3; b++) {
-                M6[a][3 + b] -= mi * S[a][b];
                 M6[3 + b][a] -= mi * S[a][b];
-                M6[3 + a][3 + b] += mi * ((a == b ? r2 : 0.0) - r[a] * r[b]);
+                if (b <= a)
+                    M6[3 + a][3 + b] += mi * ((a == b ? r2 : 0.0) - r[a] * r[b]);
             }
         double re[3];
         cross(r, e, re);
@@ -187,8 +188,8 @@ static int mass_factor(vd_model *m)
         for (int a = 0; a < 6; a++)
             mc->bd[i][a] = mc->b[i][a] / mc->d[i];
         for (int a = 0; a < 6; a++)
-            for (int b = 0; b < 6; b++)
-                M6[a][b] -= mc->b[i][a] * mc->b[i][b] / mc->d[i];
+            for (int b = 0; b <= a; b++)
+                M6[a][b] -= mc->bd[i][a] * mc->b[i][b];
     }
     mc->valid = chol6_factor(M6) == 0;
     return mc->valid ? 0 : -1;
