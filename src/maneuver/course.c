@@ -69,15 +69,33 @@ void vd_course_build(const vd_scenario *sc, const vd_vehicle_params *veh, const 
     double s0 = mp->start_station;
     switch (mp->type) {
     case VD_MAN_SLALOM: {
+        /* cones: the standard's (equidistant on the centre line) or the
+         * scenario's list; either way the set point goes through them */
         c->slalom = 1;
-        c->s0 = s0;
-        c->d = mp->cone_spacing;
-        c->amp = mp->amplitude;
-        c->s_last = s0 + (mp->n_slalom_cones - 1) * mp->cone_spacing;
-        for (int i = 0; i < mp->n_slalom_cones; i++)
-            add_cone(c, s0 + i * mp->cone_spacing, 0.0);
-        c->s_begin = s0 - mp->cone_spacing;
-        c->s_end = c->s_last + mp->cone_spacing;
+        int n = mp->n_cones > 0 ? mp->n_cones : mp->n_slalom_cones;
+        for (int i = 0; i < n && i < VD_MAX_CONES; i++) {
+            double cs = mp->n_cones > 0 ? mp->cones[i].s : s0 + i * mp->cone_spacing;
+            double cr = mp->n_cones > 0 ? mp->cones[i].r : 0.0;
+            /* insertion by station (a list need not be in order) */
+            int k = c->n_path;
+            while (k > 0 && c->ps[k - 1] > cs) {
+                c->ps[k] = c->ps[k - 1];
+                c->pr[k] = c->pr[k - 1];
+                k--;
+            }
+            c->ps[k] = cs;
+            c->pr[k] = cr;
+            c->n_path++;
+        }
+        for (int i = 0; i < c->n_path; i++)
+            c->pr[i] += (i % 2 ? -1.0 : 1.0) * mp->amplitude;
+        double first = c->n_path > 1 ? c->ps[1] - c->ps[0] : mp->cone_spacing;
+        double last = c->n_path > 1 ? c->ps[c->n_path - 1] - c->ps[c->n_path - 2] : mp->cone_spacing;
+        c->s_begin = c->ps[0] - first;
+        c->s_end = c->ps[c->n_path - 1] + last;
+        if (mp->n_cones == 0)
+            for (int i = 0; i < c->n_path; i++)
+                add_cone(c, c->ps[i], 0.0);
         break;
     }
     case VD_MAN_ISO3888_1: {
@@ -150,32 +168,49 @@ void vd_course_offset(const vd_course *c, double s, double *r, double *dr, doubl
 {
     *r = *dr = *ddr = 0.0;
     if (c->slalom) {
-        /* through the cones r = A cos(pi (s - s0)/d): the peaks (zero
-         * slope, curvature -A k^2) at the cones, alternating sides. Entry
-         * over one spacing before the first cone and exit after the last
-         * by quintic Hermite curves that match offset, slope and curvature
-         * at both ends (straight and level outside): no jump in the demand
-         * anywhere, the full sine's lateral acceleration at the first cone */
-        double k = PI / c->d;
-        if (s >= c->s0 && s <= c->s_last) {
-            double ph = k * (s - c->s0), cs = cos(ph), sn = sin(ph);
-            *r = c->amp * cs;
-            *dr = -c->amp * k * sn;
-            *ddr = -c->amp * k * k * cs;
+        /* between cones i and i+1 (spacing L, tau = (s - s_i)/L):
+         *   r = p_i + (p_i+1 - p_i) (1 - cos(pi tau))/2,
+         * zero slope at the cones and curvature (p_i+1 - p_i)/2 (pi/L)^2
+         * there; for equidistant cones on the centre line this is the sine
+         * A cos(pi (s - s_0)/L). Entry over one spacing before the first
+         * cone and exit after the last by quintic Hermite curves that match
+         * offset, slope (0) and curvature at the cone and are straight and
+         * level at their far ends: no jump in the demand anywhere, the full
+         * lateral acceleration at the first cone. */
+        int n = c->n_path;
+        if (n < 2)
+            return;
+        const double *ps = c->ps, *pr = c->pr;
+        if (s >= ps[0] && s <= ps[n - 1]) {
+            int lo = 0, hi = n - 1; /* ps[lo] <= s <= ps[hi] */
+            while (hi - lo > 1) {
+                int mid = (lo + hi) / 2;
+                if (ps[mid] <= s)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            double L = ps[hi] - ps[lo], D = pr[hi] - pr[lo], k = PI / L;
+            double ph = k * (s - ps[lo]), cs = cos(ph), sn = sin(ph);
+            *r = pr[lo] + 0.5 * D * (1.0 - cs);
+            *dr = 0.5 * D * k * sn;
+            *ddr = 0.5 * D * k * k * cs;
             return;
         }
-        double L = c->d, tau, sign, end_r, end_c;
-        if (s < c->s0) {
-            tau = (s - (c->s0 - L)) / L; /* 0 at the entry, 1 at the first cone */
+        double L, tau, sign, end_r, end_c;
+        if (s < ps[0]) {
+            L = ps[1] - ps[0];
+            tau = (s - (ps[0] - L)) / L; /* 0 at the entry, 1 at the first cone */
             sign = 1.0;
-            end_r = c->amp;
+            end_r = pr[0];
+            end_c = 0.5 * (pr[1] - pr[0]) * (PI / L) * (PI / L);
         } else {
-            tau = (c->s_last + L - s) / L; /* mirrored: 1 at the last cone */
+            L = ps[n - 1] - ps[n - 2];
+            tau = (ps[n - 1] + L - s) / L; /* mirrored: 1 at the last cone */
             sign = -1.0;
-            double cl = cos(k * (c->s_last - c->s0));
-            end_r = c->amp * cl;
+            end_r = pr[n - 1];
+            end_c = -0.5 * (pr[n - 1] - pr[n - 2]) * (PI / L) * (PI / L);
         }
-        end_c = -end_r * k * k;
         if (tau <= 0.0)
             return;
         double t2 = tau * tau, t3 = t2 * tau, t4 = t3 * tau, t5 = t4 * tau;

@@ -15,9 +15,12 @@ typedef struct vd_course {
     vd_cone cones[VD_MAX_CONES];
     double cx[VD_MAX_CONES], cy[VD_MAX_CONES]; /* cone positions, inertial [m] */
     double s_begin, s_end; /* test section (entry gate .. exit) [m] */
-    /* slalom: r_d = A w(s) cos(pi (s - s0)/d) */
+    /* slalom: the set point passes cone i (stations ps[i], increasing) at
+     * pr[i] = its offset + A (-1)^i, with a half cosine between cones, and
+     * enters/leaves over one spacing (quintic, see vd_course_offset) */
     int slalom;
-    double s0, d, amp, s_last;
+    int n_path;
+    double ps[VD_MAX_CONES], pr[VD_MAX_CONES];
     /* piecewise offset: holds r = hr[i] on [hs0[i], hs1[i]], quintic
      * transitions between consecutive holds */
     int n_holds;
