@@ -15,6 +15,7 @@ static const struct command {
     {"validate", vd_cmd_validate, "check vehicle and scenario files without running"},
     {"signals", vd_cmd_signals, "list the signals a trace carries, with units"},
     {"bench", vd_cmd_bench, "measure the real-time factor of the full model"},
+    {"compare", vd_cmd_compare, "compare a result with a golden reference within tolerances"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 

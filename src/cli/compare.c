@@ -1,0 +1,236 @@
+/* vdtest compare — a result against a golden within tolerances.
+ *
+ * One line on stdout (PASS / FAIL with details); bad input as
+ * "FILE:LINE: message" on stderr; optional JUnit XML and JSON Lines files;
+ * on GitHub (GITHUB_STEP_SUMMARY set) a Markdown table appended there and
+ * "::error" lines on stdout. Exit 0 within tolerance, 1 differences, 2 bad
+ * input or usage, 3 an output file could not be written. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "vdtest/golden.h"
+#include "vdtest/io.h"
+
+#define MAX_SIGNALS 1024
+
+static const char usage_text[] =
+    "usage: vdtest compare RESULT GOLDEN [--tol FILE] [--signals LIST]\n"
+    "                      [--junit FILE] [--json FILE]\n"
+    "\n"
+    "Compare a result with a golden reference. RESULT and GOLDEN are run\n"
+    "directories (summary.json and the trace it names) or trace files (.csv or\n"
+    ".csv.gz; then only the signals are compared). Every signal of the golden\n"
+    "must be in the result with the same unit; each is checked against the\n"
+    "golden's tolerance tube and the golden against the result's, the time\n"
+    "spans must match within dt, and from summaries the verdict, the reason, the\n"
+    "KPIs and the cones hit.\n"
+    "\n"
+    "Options:\n"
+    "  --tol FILE        tolerances (YAML: defaults, signals, kpis); default\n"
+    "                    rtol 1e-3 of max(|y|, the golden's peak), atol one step of\n"
+    "                    the printed resolution, dt one output interval;\n"
+    "                    KPIs atol 2e-3, rtol 1e-3\n"
+    "  --signals LIST    compare only these signals (comma separated)\n"
+    "  --junit FILE      write a JUnit XML report\n"
+    "  --json FILE       write a JSON Lines report ('-': stdout)\n"
+    "  -h, --help        show this help\n"
+    "\n"
+    "With GITHUB_STEP_SUMMARY set, a Markdown table is appended to that file\n"
+    "and failures are printed as ::error annotations.\n"
+    "\n"
+    "Exit codes: 0 within tolerance, 1 differences or a changed verdict,\n"
+    "            2 bad input (missing, corrupt or truncated file, header or unit\n"
+    "            mismatch, a golden signal missing from the result) or usage,\n"
+    "            3 a report could not be written.\n";
+
+enum { O_TOL, O_SIGNALS, O_JUNIT, O_JSON, O_HELP };
+static const vd_opt opts[] = {
+    [O_TOL] = {"tol", 0, 1},       [O_SIGNALS] = {"signals", 0, 1},
+    [O_JUNIT] = {"junit", 0, 1},   [O_JSON] = {"json", 0, 1},
+    [O_HELP] = {"help", 'h', 0},   {0, 0, 0},
+};
+
+/* Split "a, b,c" into trimmed names in buf; -1 on an empty name. */
+static int split_list(char *buf, const char **names, int *n)
+{
+    *n = 0;
+    char *p = buf;
+    for (;;) {
+        char *comma = strchr(p, ',');
+        if (comma)
+            *comma = '\0';
+        while (*p == ' ' || *p == '\t')
+            p++;
+        char *e = p + strlen(p);
+        while (e > p && (e[-1] == ' ' || e[-1] == '\t'))
+            *--e = '\0';
+        if (!*p || *n >= MAX_SIGNALS)
+            return -1;
+        names[(*n)++] = p;
+        if (!comma)
+            return 0;
+        p = comma + 1;
+    }
+}
+
+static int write_report(const char *path, const char *text, const char *what)
+{
+    if (!text) {
+        fprintf(stderr, "vdtest compare: out of memory writing the %s report\n", what);
+        return VD_EXIT_INTERNAL;
+    }
+    if (strcmp(path, "-") == 0) {
+        fputs(text, stdout);
+        return VD_EXIT_PASS;
+    }
+    vd_error err;
+    if (vd_write_file_atomic(path, text, strlen(text), &err) != VD_OK) {
+        vd_print_error(&err);
+        return VD_EXIT_INTERNAL;
+    }
+    return VD_EXIT_PASS;
+}
+
+int vd_cmd_compare(int argc, char **argv)
+{
+    const char *pos[2] = {NULL, NULL};
+    int npos = 0;
+    const char *tol_path = NULL, *signals_text = NULL, *junit = NULL, *json = NULL;
+    vd_optparse p;
+    vd_opt_init(&p, argc, argv);
+    for (;;) {
+        int k = vd_opt_next(&p, opts);
+        if (k == VD_OPT_END)
+            break;
+        if (k == VD_OPT_ERROR)
+            return VD_EXIT_USAGE;
+        switch (k) {
+        case VD_OPT_POSITIONAL:
+            if (npos == 2)
+                return vd_usage_error("compare", "too many arguments ('%s'); give RESULT GOLDEN",
+                                      p.arg);
+            pos[npos++] = p.arg;
+            break;
+        case O_TOL:
+            tol_path = p.arg;
+            break;
+        case O_SIGNALS:
+            signals_text = p.arg;
+            break;
+        case O_JUNIT:
+            junit = p.arg;
+            break;
+        case O_JSON:
+            json = p.arg;
+            break;
+        case O_HELP:
+            fputs(usage_text, stdout);
+            return VD_EXIT_PASS;
+        default:
+            break;
+        }
+    }
+    if (npos < 2)
+        return vd_usage_error("compare", "needs RESULT and GOLDEN (a run directory or a trace)");
+
+    int rc = VD_EXIT_PASS;
+    char *sigbuf = NULL;
+    const char **names = NULL;
+    int nnames = 0;
+    vd_tol tol;
+    vd_tol_defaults(&tol);
+    vd_compare *c = calloc(1, sizeof *c);
+    vd_errlist *errs = calloc(1, sizeof *errs);
+    if (!c || !errs) {
+        fprintf(stderr, "vdtest compare: out of memory\n");
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    if (signals_text) {
+        sigbuf = malloc(strlen(signals_text) + 1);
+        names = malloc(MAX_SIGNALS * sizeof *names);
+        if (!sigbuf || !names) {
+            fprintf(stderr, "vdtest compare: out of memory\n");
+            rc = VD_EXIT_INTERNAL;
+            goto cleanup;
+        }
+        strcpy(sigbuf, signals_text);
+        if (split_list(sigbuf, names, &nnames) != 0) {
+            rc = vd_usage_error("compare",
+                                "--signals: a comma-separated list of signal names (at most "
+                                "%d), got '%s'",
+                                MAX_SIGNALS, signals_text);
+            goto cleanup;
+        }
+    }
+    if (tol_path) {
+        vd_status st = vd_tol_load(tol_path, &tol, errs);
+        if (st != VD_OK) {
+            vd_print_errors(errs);
+            rc = st == VD_ERR_INTERNAL ? VD_EXIT_INTERNAL : VD_EXIT_USAGE;
+            goto cleanup;
+        }
+    }
+    vd_compare_opts o = {&tol, names, nnames, NULL};
+    vd_compare_paths(pos[0], pos[1], &o, c);
+
+    for (int i = 0; i < c->n_warnings; i++)
+        fprintf(stderr, "%s\n", c->warnings[i]);
+    if (tol_path && c->status != VD_CMP_ERROR) {
+        /* tolerance entries that name nothing in this golden: typos */
+        const char **sn = malloc((size_t)(c->n_signals + c->n_kpis + 1) * sizeof *sn);
+        if (sn) {
+            for (int i = 0; i < c->n_signals; i++)
+                sn[i] = c->signals[i].name;
+            for (int i = 0; i < c->n_kpis; i++)
+                sn[c->n_signals + i] = c->kpis[i].name;
+            memset(errs, 0, sizeof *errs);
+            vd_tol_check_names(&tol, c->traces_compared && !names ? sn : NULL, c->n_signals,
+                               c->summaries_compared ? sn + c->n_signals : NULL, c->n_kpis,
+                               errs);
+            vd_print_errors(errs);
+            free(sn);
+        }
+    }
+    if (c->status == VD_CMP_ERROR)
+        vd_print_errors(&c->errors);
+    else
+        vd_report_human(stdout, c, 1);
+    rc = (int)c->status;
+
+    const vd_compare *list[1] = {c};
+    const char *gh = getenv("GITHUB_STEP_SUMMARY");
+    if (gh && *gh) {
+        vd_error err;
+        fflush(stdout);
+        if (vd_report_github(list, 1, gh, stdout, &err) != VD_OK) {
+            vd_print_error(&err);
+            rc = VD_EXIT_INTERNAL;
+        }
+    }
+    if (junit) {
+        char *x = vd_report_junit(list, 1, "vdtest compare");
+        int w = write_report(junit, x, "JUnit");
+        free(x);
+        if (w != VD_EXIT_PASS)
+            rc = w;
+    }
+    if (json) {
+        char *x = vd_report_jsonl(c);
+        int w = write_report(json, x, "JSON");
+        free(x);
+        if (w != VD_EXIT_PASS)
+            rc = w;
+    }
+cleanup:
+    if (c)
+        vd_compare_free(c);
+    free(c);
+    free(errs);
+    free(sigbuf);
+    free(names);
+    vd_tol_free(&tol);
+    return rc;
+}

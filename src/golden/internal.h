@@ -1,0 +1,50 @@
+/* vdtest — golden comparison, private helpers shared by the files of src/golden. */
+#ifndef VDTEST_GOLDEN_INTERNAL_H
+#define VDTEST_GOLDEN_INTERNAL_H
+
+#include <stdarg.h>
+#include <stddef.h>
+
+#include "vdtest/golden.h"
+
+/* A growing text buffer; after a failed allocation every call is a no-op
+ * and failed is set. */
+typedef struct gbuf {
+    char *p;
+    size_t len, cap;
+    int failed;
+} gbuf;
+
+void gbuf_put(gbuf *b, const char *s, size_t n);
+void gbuf_puts(gbuf *b, const char *s);
+void gbuf_printf(gbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* The text (NUL-terminated, "" when empty), ownership to the caller; NULL
+ * when an allocation failed. The buffer is empty afterwards. */
+char *gbuf_take(gbuf *b);
+void gbuf_free(gbuf *b);
+
+/* Parse a number of the grammar -?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?
+ * occupying s[0..n) exactly, C locale, correctly rounded. *decimals gets
+ * the digits after the point minus the exponent (may be NULL). Returns 0,
+ * GNUM_SYNTAX (not a number), GNUM_NONFINITE ("nan", "inf", "-Infinity",
+ * ... or out of range). */
+enum { GNUM_OK = 0, GNUM_SYNTAX = 1, GNUM_NONFINITE = 2 };
+int gnum_parse(const char *s, size_t n, double *out, int *decimals);
+
+/* Read a whole regular file (at most max bytes) into a malloc'd buffer with
+ * a NUL after the data. Errors "PATH: message". */
+vd_status gfile_read(const char *path, size_t max, char **data, size_t *len, vd_error *err);
+
+/* strdup that reports failure by NULL (no POSIX dependence). */
+char *gstrdup(const char *s);
+
+/* Append a formatted string to a list of strings (warnings, reasons). */
+void glist_add(char ***list, int *n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+void glist_free(char ***list, int *n);
+
+/* Append an error to an error list (dropped count beyond VD_MAX_ERRORS). */
+void gerr_add(vd_errlist *l, const vd_error *e);
+void gerr_addf(vd_errlist *l, const char *file, int line, int col, const char *fmt, ...)
+    __attribute__((format(printf, 5, 6)));
+
+#endif

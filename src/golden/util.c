@@ -1,0 +1,363 @@
+/* vdtest — golden comparison: text buffers, numbers, files, lists. */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "internal.h"
+
+/* ---- text buffer ------------------------------------------------------------ */
+static int gbuf_reserve(gbuf *b, size_t extra)
+{
+    if (b->failed)
+        return -1;
+    if (b->len + extra + 1 <= b->cap)
+        return 0;
+    size_t cap = b->cap ? b->cap : 256;
+    while (b->len + extra + 1 > cap) {
+        if (cap > SIZE_MAX / 2) {
+            b->failed = 1;
+            return -1;
+        }
+        cap *= 2;
+    }
+    char *p = realloc(b->p, cap);
+    if (!p) {
+        b->failed = 1;
+        return -1;
+    }
+    b->p = p;
+    b->cap = cap;
+    return 0;
+}
+
+void gbuf_put(gbuf *b, const char *s, size_t n)
+{
+    if (gbuf_reserve(b, n) != 0)
+        return;
+    memcpy(b->p + b->len, s, n);
+    b->len += n;
+    b->p[b->len] = '\0';
+}
+
+void gbuf_puts(gbuf *b, const char *s)
+{
+    gbuf_put(b, s, strlen(s));
+}
+
+void gbuf_printf(gbuf *b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int need = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (need < 0) {
+        b->failed = 1;
+        return;
+    }
+    if (gbuf_reserve(b, (size_t)need) != 0)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(b->p + b->len, (size_t)need + 1, fmt, ap);
+    va_end(ap);
+    b->len += (size_t)need;
+}
+
+char *gbuf_take(gbuf *b)
+{
+    if (b->failed) {
+        gbuf_free(b);
+        return NULL;
+    }
+    if (!b->p)
+        return gstrdup("");
+    char *p = b->p;
+    b->p = NULL;
+    b->len = b->cap = 0;
+    return p;
+}
+
+void gbuf_free(gbuf *b)
+{
+    free(b->p);
+    memset(b, 0, sizeof *b);
+}
+
+/* ---- numbers -------------------------------------------------------------- */
+/* Powers of ten that are exact doubles. */
+static const double pow10_exact[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                     1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                     1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+static int is_digit(char c)
+{
+    return c >= '0' && c <= '9';
+}
+
+static int lower_eq(const char *s, size_t n, const char *word)
+{
+    size_t wl = strlen(word);
+    if (n != wl)
+        return 0;
+    for (size_t i = 0; i < n; i++) {
+        char c = s[i];
+        if (c >= 'A' && c <= 'Z')
+            c = (char)(c - 'A' + 'a');
+        if (c != word[i])
+            return 0;
+    }
+    return 1;
+}
+
+int gnum_parse(const char *s, size_t n, double *out, int *decimals)
+{
+    size_t i = 0;
+    int neg = 0;
+    if (i < n && (s[i] == '-' || s[i] == '+')) {
+        neg = s[i] == '-';
+        i++;
+    }
+    /* the spellings of non-finite values printf and other tools use */
+    if (lower_eq(s + i, n - i, "nan") || lower_eq(s + i, n - i, "inf") ||
+        lower_eq(s + i, n - i, "infinity"))
+        return GNUM_NONFINITE;
+    if (neg == 0 && i > 0)
+        return GNUM_SYNTAX; /* a leading '+' */
+    /* Clinger's fast path: up to 19 significant digits in an integer, an
+       exact power of ten, one correctly rounded operation. */
+    uint64_t mant = 0;
+    int ndig = 0;     /* significant digits accumulated */
+    int dropped = 0;  /* integer digits beyond 19 (scale up) */
+    int frac = 0;     /* digits after the point */
+    int inexact = 0;  /* digits beyond 19 were not zero */
+    size_t start = i;
+    if (i < n && s[i] == '0') {
+        i++;
+    } else if (i < n && is_digit(s[i]) && s[i] != '0') {
+        while (i < n && is_digit(s[i])) {
+            if (ndig < 19) {
+                mant = mant * 10 + (uint64_t)(s[i] - '0');
+                if (mant)
+                    ndig++;
+            } else {
+                dropped++;
+                inexact |= s[i] != '0';
+            }
+            i++;
+        }
+    } else {
+        return GNUM_SYNTAX;
+    }
+    if (i < n && s[i] == '.') {
+        i++;
+        if (i >= n || !is_digit(s[i]))
+            return GNUM_SYNTAX;
+        while (i < n && is_digit(s[i])) {
+            if (ndig < 19) {
+                mant = mant * 10 + (uint64_t)(s[i] - '0');
+                if (mant)
+                    ndig++;
+                frac++;
+            } else {
+                inexact |= s[i] != '0';
+            }
+            i++;
+        }
+    }
+    long exp10 = 0;
+    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+        i++;
+        int eneg = 0;
+        if (i < n && (s[i] == '+' || s[i] == '-')) {
+            eneg = s[i] == '-';
+            i++;
+        }
+        if (i >= n || !is_digit(s[i]))
+            return GNUM_SYNTAX;
+        while (i < n && is_digit(s[i])) {
+            if (exp10 < 100000)
+                exp10 = exp10 * 10 + (s[i] - '0');
+            i++;
+        }
+        if (eneg)
+            exp10 = -exp10;
+    }
+    if (i != n)
+        return GNUM_SYNTAX;
+    if (decimals) {
+        /* digits after the point as written (also those not accumulated) */
+        const char *dot = memchr(s + start, '.', n - start);
+        long fd = 0;
+        if (dot) {
+            const char *p = dot + 1;
+            while (p < s + n && is_digit(*p)) {
+                fd++;
+                p++;
+            }
+        }
+        long d = fd - exp10;
+        *decimals = d > 1000 ? 1000 : d < -1000 ? -1000 : (int)d;
+    }
+    long scale = exp10 - frac + dropped;
+    double v;
+    if (!inexact && mant <= (UINT64_C(1) << 53) && scale >= -22 && scale <= 22) {
+        v = (double)mant;
+        if (scale >= 0)
+            v *= pow10_exact[scale];
+        else
+            v /= pow10_exact[-scale];
+    } else if (mant == 0 && !inexact) {
+        v = 0.0;
+    } else {
+        /* the general case: strtod on a NUL-terminated copy (the program
+           never changes LC_NUMERIC from "C") */
+        char stack[128];
+        char *tmp = n < sizeof stack ? stack : malloc(n + 1);
+        if (!tmp)
+            return GNUM_SYNTAX;
+        memcpy(tmp, s, n);
+        tmp[n] = '\0';
+        errno = 0;
+        v = strtod(tmp, NULL);
+        int range = errno == ERANGE && (v == HUGE_VAL || v == -HUGE_VAL);
+        if (tmp != stack)
+            free(tmp);
+        if (range || !isfinite(v))
+            return GNUM_NONFINITE;
+        *out = v;
+        return GNUM_OK;
+    }
+    *out = neg ? -v : v;
+    return GNUM_OK;
+}
+
+/* ---- files ------------------------------------------------------------------ */
+vd_status gfile_read(const char *path, size_t max, char **data, size_t *len, vd_error *err)
+{
+    *data = NULL;
+    *len = 0;
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0)
+        return vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0 || S_ISDIR(st.st_mode)) {
+        int e = S_ISDIR(st.st_mode) ? EISDIR : errno;
+        close(fd);
+        return vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot read: %s", strerror(e));
+    }
+    size_t cap = S_ISREG(st.st_mode) && (size_t)st.st_size < max ? (size_t)st.st_size + 1 : 65536;
+    char *buf = malloc(cap + 1);
+    size_t n = 0;
+    if (!buf) {
+        close(fd);
+        return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+    }
+    for (;;) {
+        if (n == cap) {
+            if (cap > max)
+                break;
+            size_t ncap = cap * 2 > max + 1 ? max + 1 : cap * 2;
+            char *nb = realloc(buf, ncap + 1);
+            if (!nb) {
+                free(buf);
+                close(fd);
+                return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        ssize_t r = read(fd, buf + n, cap - n);
+        if (r < 0) {
+            if (errno == EINTR)
+                continue;
+            int e = errno;
+            free(buf);
+            close(fd);
+            return vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot read: %s", strerror(e));
+        }
+        if (r == 0)
+            break;
+        n += (size_t)r;
+    }
+    close(fd);
+    if (n > max) {
+        free(buf);
+        return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "file too large (more than %zu bytes)",
+                            max);
+    }
+    buf[n] = '\0';
+    *data = buf;
+    *len = n;
+    return VD_OK;
+}
+
+char *gstrdup(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *p = malloc(n);
+    if (p)
+        memcpy(p, s, n);
+    return p;
+}
+
+/* ---- lists ---------------------------------------------------------------- */
+void glist_add(char ***list, int *n, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int need = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (need < 0)
+        return;
+    char *s = malloc((size_t)need + 1);
+    if (!s)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(s, (size_t)need + 1, fmt, ap);
+    va_end(ap);
+    char **nl = realloc(*list, (size_t)(*n + 1) * sizeof *nl);
+    if (!nl) {
+        free(s);
+        return;
+    }
+    nl[*n] = s;
+    *list = nl;
+    (*n)++;
+}
+
+void glist_free(char ***list, int *n)
+{
+    for (int i = 0; i < *n; i++)
+        free((*list)[i]);
+    free(*list);
+    *list = NULL;
+    *n = 0;
+}
+
+void gerr_add(vd_errlist *l, const vd_error *e)
+{
+    if (l->n < VD_MAX_ERRORS)
+        l->e[l->n++] = *e;
+    else
+        l->dropped++;
+}
+
+void gerr_addf(vd_errlist *l, const char *file, int line, int col, const char *fmt, ...)
+{
+    if (l->n >= VD_MAX_ERRORS) {
+        l->dropped++;
+        return;
+    }
+    vd_error *e = &l->e[l->n++];
+    memset(e, 0, sizeof *e);
+    vd_error_set(e, VD_ERR_INPUT, file, line, col, "%s", "");
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(e->msg, sizeof e->msg, fmt, ap);
+    va_end(ap);
+}
