@@ -33,7 +33,7 @@ TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 EMBED    := $(sort $(wildcard scenarios/*.yaml vehicles/*.yaml))
 DEMO     := scenarios/braking-100-0-abs.yaml
 
-.PHONY: all check unit cli asan clang bench demo clean deps format FORCE
+.PHONY: all check unit cli regress golden repro asan clang bench demo clean deps format FORCE
 
 all: $(BUILD)/vdtest
 
@@ -72,14 +72,30 @@ $(BUILD)/obj/gen/embedded.o: $(BUILD)/gen/embedded.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c -o $@ $<
 
-# Every test: unit + physics validation (C), then the CLI (bats).
-check: unit cli
+# Every test: unit + physics validation (C), the CLI (bats), the regression
+# suite against golden/ and, in the main build, the same suite at -O0 and
+# -O2 (the goldens hold for any optimisation level).
+check: unit cli regress $(if $(filter build,$(BUILD)),repro)
 
 unit: $(BUILD)/vdtest-tests
 	VDTEST_SRCDIR=$(CURDIR) $(BUILD)/vdtest-tests $(T)
 
 cli: $(BUILD)/vdtest
 	VDTEST=$(CURDIR)/$(BUILD)/vdtest bats tests/cli
+
+# The regression suite: every scenario against its golden (vdtest check).
+regress: $(BUILD)/vdtest
+	$(BUILD)/vdtest check -q --junit $(BUILD)/check-junit.xml scenarios/*.yaml
+
+# Regenerate golden/ -- the only thing that writes there.
+golden: $(BUILD)/vdtest
+	$(BUILD)/vdtest golden scenarios/*.yaml
+
+repro:
+	$(MAKE) BUILD=build/O0 OPT=-O0 LTO= build/O0/vdtest
+	build/O0/vdtest check -q scenarios/*.yaml
+	$(MAKE) BUILD=build/O2 OPT=-O2 build/O2/vdtest
+	build/O2/vdtest check -q scenarios/*.yaml
 
 asan:
 	$(MAKE) BUILD=build/asan OPT=-O1 LTO= \

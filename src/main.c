@@ -16,6 +16,8 @@ static const struct command {
     {"signals", vd_cmd_signals, "list the signals a trace carries, with units"},
     {"bench", vd_cmd_bench, "measure the real-time factor of the full model"},
     {"compare", vd_cmd_compare, "compare a result with a golden reference within tolerances"},
+    {"check", vd_cmd_check, "run scenarios and compare them with their goldens (CI)"},
+    {"golden", vd_cmd_golden, "run scenarios and store their results as the goldens"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 

@@ -24,6 +24,8 @@ int vd_cmd_validate(int argc, char **argv);
 int vd_cmd_signals(int argc, char **argv);
 int vd_cmd_bench(int argc, char **argv);
 int vd_cmd_compare(int argc, char **argv);
+int vd_cmd_check(int argc, char **argv);
+int vd_cmd_golden(int argc, char **argv);
 
 /* ---- option parsing (opt.c) ---------------------------------------------- */
 typedef struct vd_opt {

@@ -1,0 +1,806 @@
+/* vdtest golden / vdtest check — the regression suite.
+ *
+ * `golden` runs scenarios and stores their results as the reference:
+ * DIR/NAME/{trace.csv.gz, summary.json}, NAME the scenario file's base name.
+ * `check` runs them again and compares with the reference (src/golden).
+ *
+ * Each scenario runs as its own process (`vdtest run`, the same binary), up
+ * to -j at a time: a crash or a divergence in one cannot take the others
+ * down, and the results do not depend on -j (each process computes alone,
+ * in a fixed order). Results are reported in the order the scenarios were
+ * given. */
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "vdtest/golden.h"
+#include "vdtest/io.h"
+
+#define MAX_SETS 64
+#define GOLDEN_RATE_HZ 100.0 /* see golden_usage */
+
+/* ---- shared: running scenarios in child processes ---------------------------------- */
+
+typedef struct job {
+    const char *scenario;   /* as given */
+    char name[256];         /* base name without .yaml */
+    char outdir[PATH_MAX];  /* where the child writes */
+    char log[PATH_MAX];     /* the child's stdout + stderr */
+    char golden[PATH_MAX];  /* GOLDEN/NAME */
+    double rate;            /* --rate for the child (0: the scenario's) */
+    int exit_code;          /* of the child; -1 not run, 128+sig killed */
+    double wall_s;
+} job;
+
+/* Paths: snprintf that records a truncation (checked before anything runs). */
+static int path_overflow;
+__attribute__((format(printf, 3, 4))) static void pathf(char *buf, size_t n, const char *fmt,
+                                                       ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(buf, n, fmt, ap);
+    va_end(ap);
+    if (k < 0 || (size_t)k >= n)
+        path_overflow = 1;
+}
+
+static double wall_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The scenario's base name, "scenarios/iso-slalom-55.yaml" -> "iso-slalom-55". */
+static void base_name(const char *path, char *out, size_t n)
+{
+    const char *b = strrchr(path, '/');
+    b = b ? b + 1 : path;
+    size_t len = strlen(b);
+    if (len > 5 && strcmp(b + len - 5, ".yaml") == 0)
+        len -= 5;
+    else if (len > 4 && strcmp(b + len - 4, ".yml") == 0)
+        len -= 4;
+    if (len >= n)
+        len = n - 1;
+    memcpy(out, b, len);
+    out[len] = '\0';
+}
+
+/* This program, to run `vdtest run` with. */
+static int self_exe(char *buf, size_t n)
+{
+    ssize_t k = readlink("/proc/self/exe", buf, n - 1);
+    if (k <= 0 || (size_t)k >= n - 1)
+        return -1;
+    buf[k] = '\0';
+    return 0;
+}
+
+static int cpu_count(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : (n > 64 ? 64 : (int)n);
+}
+
+static pid_t spawn_run(const char *exe, const job *jb, const char *const *sets, int n_sets)
+{
+    char rate[64];
+    const char *argv[8 + 2 * MAX_SETS];
+    int k = 0;
+    argv[k++] = exe;
+    argv[k++] = "run";
+    argv[k++] = jb->scenario;
+    argv[k++] = "-o";
+    argv[k++] = jb->outdir;
+    if (jb->rate > 0) {
+        snprintf(rate, sizeof rate, "%.17g", jb->rate);
+        argv[k++] = "--rate";
+        argv[k++] = rate;
+    }
+    for (int i = 0; i < n_sets; i++) {
+        argv[k++] = "--set";
+        argv[k++] = sets[i];
+    }
+    argv[k] = NULL;
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid != 0)
+        return pid;
+    int fd = open(jb->log, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+        dup2(fd, 1);
+        dup2(fd, 2);
+    }
+    execv(exe, (char *const *)(uintptr_t)argv);
+    _exit(127);
+}
+
+/* Run every job, at most jobs_max at a time. Returns 0, or -1 when a child
+ * could not be started (message printed). */
+static int run_all(const char *cmd, job *jobs, int n, int jobs_max, const char *const *sets,
+                   int n_sets)
+{
+    char exe[PATH_MAX];
+    if (self_exe(exe, sizeof exe) != 0) {
+        fprintf(stderr, "vdtest %s: cannot find this program (/proc/self/exe): %s\n", cmd,
+                strerror(errno));
+        return -1;
+    }
+    pid_t *pids = calloc((size_t)n, sizeof *pids);
+    double *t0 = calloc((size_t)n, sizeof *t0);
+    if (!pids || !t0) {
+        free(pids);
+        free(t0);
+        fprintf(stderr, "vdtest %s: out of memory\n", cmd);
+        return -1;
+    }
+    int next = 0, running = 0, rc = 0;
+    while (next < n || running > 0) {
+        while (rc == 0 && next < n && running < jobs_max) {
+            pid_t p = spawn_run(exe, &jobs[next], sets, n_sets);
+            if (p < 0) {
+                fprintf(stderr, "vdtest %s: cannot start a run: %s\n", cmd, strerror(errno));
+                rc = -1;
+                break;
+            }
+            pids[next] = p;
+            t0[next] = wall_now();
+            next++;
+            running++;
+        }
+        if (running == 0)
+            break;
+        int status;
+        pid_t p = waitpid(-1, &status, 0);
+        if (p < 0) {
+            if (errno == EINTR)
+                continue;
+            break;
+        }
+        for (int i = 0; i < n; i++)
+            if (pids[i] == p) {
+                jobs[i].exit_code = WIFEXITED(status) ? WEXITSTATUS(status)
+                                                      : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+                jobs[i].wall_s = wall_now() - t0[i];
+                pids[i] = 0;
+                running--;
+            }
+    }
+    free(pids);
+    free(t0);
+    return rc;
+}
+
+/* Print the child's log (its one result line, or its errors), indented. */
+static void show_log(const job *jb, FILE *to)
+{
+    FILE *f = fopen(jb->log, "r");
+    if (!f)
+        return;
+    char line[4096];
+    while (fgets(line, sizeof line, f))
+        fprintf(to, "    %s", line);
+    fclose(f);
+}
+
+/* rm -r of a directory this program made (files and one level of
+ * subdirectories are all it ever holds). */
+static void remove_tree(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (d) {
+        struct dirent *e;
+        char p[PATH_MAX];
+        while ((e = readdir(d))) {
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                continue;
+            pathf(p, sizeof p, "%s/%s", dir, e->d_name);
+            struct stat sb;
+            if (lstat(p, &sb) == 0 && S_ISDIR(sb.st_mode))
+                remove_tree(p);
+            else
+                unlink(p);
+        }
+        closedir(d);
+    }
+    rmdir(dir);
+}
+
+static int parse_jobs(const char *cmd, const char *text, int *out)
+{
+    char *end;
+    long v = strtol(text, &end, 10);
+    if (*text == '\0' || *end != '\0' || v < 1 || v > 256)
+        return vd_usage_error(cmd, "-j '%s': expected a whole number 1..256", text);
+    *out = (int)v;
+    return 0;
+}
+
+/* A scenario given twice would make two jobs write one directory. */
+static int check_unique(const char *cmd, job *jobs, int n)
+{
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < i; k++)
+            if (strcmp(jobs[i].name, jobs[k].name) == 0)
+                return vd_usage_error(cmd, "'%s' and '%s' have the same name '%s'",
+                                      jobs[k].scenario, jobs[i].scenario, jobs[i].name);
+    return 0;
+}
+
+static void add_error(vd_errlist *l, const char *file, const char *msg)
+{
+    if (l->n >= VD_MAX_ERRORS) {
+        l->dropped++;
+        return;
+    }
+    vd_error_set(&l->e[l->n++], VD_ERR_INPUT, file, 0, 0, "%s", msg);
+}
+
+/* ---- vdtest golden ------------------------------------------------------------------- */
+
+static const char golden_usage[] =
+    "usage: vdtest golden SCENARIO.yaml... [--golden DIR] [--rate HZ] [-j N]\n"
+    "\n"
+    "Run each scenario and store its result as the golden reference:\n"
+    "DIR/NAME/trace.csv.gz and DIR/NAME/summary.json (NAME: the scenario file's\n"
+    "name without .yaml). The trace is decimated to 100 rows per simulated second\n"
+    "(the model still steps at its dt; rows are exact samples), which keeps the\n"
+    "golden set small (~2 MiB); `vdtest check` runs at the golden's rate. The summary\n"
+    "records the vdtest version, compiler, flags and the SHA-256 of the\n"
+    "scenario and vehicle files. A golden is replaced only by a complete new\n"
+    "one (written aside, then renamed); a DIR/NAME/tolerances.yaml (written by\n"
+    "hand) is kept. This is the only command that writes\n"
+    "there; `make golden` runs it on scenarios/*.yaml.\n"
+    "\n"
+    "Options:\n"
+    "  --golden DIR   the golden directory (default: golden)\n"
+    "  --rate HZ      trace rows per simulated second (default: 100)\n"
+    "  -j N           runs at a time (default: the number of CPUs)\n"
+    "  -h, --help     show this help\n"
+    "\n"
+    "Exit codes: 0 all stored, 2 bad input or usage, 3 a run failed to complete\n"
+    "(nothing of that scenario is replaced).\n";
+
+enum { G_GOLDEN, G_RATE, G_JOBS, G_HELP };
+static const vd_opt golden_opts[] = {
+    [G_GOLDEN] = {"golden", 0, 1},
+    [G_RATE] = {"rate", 0, 1},
+    [G_JOBS] = {"jobs", 'j', 1},
+    [G_HELP] = {"help", 'h', 0},
+    {0, 0, 0},
+};
+
+/* Copy a small file (a tolerance file); 0 on success. */
+static int copy_file(const char *from, const char *to)
+{
+    FILE *in = fopen(from, "rb");
+    if (!in)
+        return -1;
+    char buf[65536];
+    size_t n = fread(buf, 1, sizeof buf, in);
+    int big = !feof(in), bad = ferror(in);
+    fclose(in);
+    if (big || bad)
+        return -1;
+    vd_error err;
+    return vd_write_file_atomic(to, buf, n, &err) == VD_OK ? 0 : -1;
+}
+
+/* Replace DIR/NAME by the finished DIR/.NAME.new.PID; a hand-written
+ * DIR/NAME/tolerances.yaml moves over to the new golden. */
+static int install_golden(const char *gdir, const job *jb)
+{
+    char tf_old[PATH_MAX], tf_new[PATH_MAX];
+    pathf(tf_old, sizeof tf_old, "%s/tolerances.yaml", jb->golden);
+    pathf(tf_new, sizeof tf_new, "%s/tolerances.yaml", jb->outdir);
+    if (vd_file_exists(tf_old) && copy_file(tf_old, tf_new) != 0)
+        return -1;
+    char old[PATH_MAX];
+    pathf(old, sizeof old, "%s/.%s.old.%ld", gdir, jb->name, (long)getpid());
+    struct stat sb;
+    int had = stat(jb->golden, &sb) == 0;
+    if (had && rename(jb->golden, old) != 0)
+        return -1;
+    if (rename(jb->outdir, jb->golden) != 0) {
+        if (had)
+            rename(old, jb->golden);
+        return -1;
+    }
+    if (had)
+        remove_tree(old);
+    return 0;
+}
+
+int vd_cmd_golden(int argc, char **argv)
+{
+    const char *gdir = "golden";
+    double rate = GOLDEN_RATE_HZ;
+    int jobs_max = cpu_count(), n = 0, rc = VD_EXIT_PASS;
+    job *jobs = calloc((size_t)(argc > 0 ? argc : 1), sizeof *jobs);
+    char logdir[PATH_MAX] = "";
+    if (!jobs) {
+        fprintf(stderr, "vdtest golden: out of memory\n");
+        return VD_EXIT_INTERNAL;
+    }
+    vd_optparse p;
+    vd_opt_init(&p, argc, argv);
+    int k;
+    while ((k = vd_opt_next(&p, golden_opts)) != VD_OPT_END) {
+        switch (k) {
+        case VD_OPT_ERROR:
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        case VD_OPT_POSITIONAL:
+            jobs[n].scenario = p.arg;
+            base_name(p.arg, jobs[n].name, sizeof jobs[n].name);
+            n++;
+            break;
+        case G_GOLDEN:
+            gdir = p.arg;
+            break;
+        case G_RATE: {
+            char why[256] = "";
+            if (vd_units_parse(p.arg, VD_DIM_FREQ, &rate, why, sizeof why) != VD_OK ||
+                !(rate > 0) || !isfinite(rate)) {
+                rc = vd_usage_error("golden", "--rate '%s': %s", p.arg,
+                                    why[0] ? why : "expected a rate > 0");
+                goto cleanup;
+            }
+            break;
+        }
+        case G_JOBS:
+            if ((rc = parse_jobs("golden", p.arg, &jobs_max)) != 0)
+                goto cleanup;
+            break;
+        case G_HELP:
+            fputs(golden_usage, stdout);
+            goto cleanup;
+        }
+    }
+    if (n == 0) {
+        rc = vd_usage_error("golden", "no scenario given");
+        goto cleanup;
+    }
+    if ((rc = check_unique("golden", jobs, n)) != 0)
+        goto cleanup;
+    for (int i = 0; i < n; i++)
+        if (!vd_file_exists(jobs[i].scenario)) {
+            fprintf(stderr, "%s: no such scenario file\n", jobs[i].scenario);
+            rc = VD_EXIT_USAGE;
+        }
+    if (rc != 0)
+        goto cleanup;
+    vd_error err;
+    if (vd_mkdir_p(gdir, &err) != VD_OK) {
+        vd_print_error(&err);
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    pathf(logdir, sizeof logdir, "%s/.logs.%ld", gdir, (long)getpid());
+    if (mkdir(logdir, 0777) != 0) {
+        fprintf(stderr, "%s: cannot create: %s\n", logdir, strerror(errno));
+        logdir[0] = '\0';
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    for (int i = 0; i < n; i++) {
+        job *jb = &jobs[i];
+        pathf(jb->outdir, sizeof jb->outdir, "%s/.%s.new.%ld", gdir, jb->name, (long)getpid());
+        pathf(jb->log, sizeof jb->log, "%s/%s.log", logdir, jb->name);
+        pathf(jb->golden, sizeof jb->golden, "%s/%s", gdir, jb->name);
+        jb->rate = rate;
+        jb->exit_code = -1;
+    }
+    if (path_overflow) {
+        rc = vd_usage_error("golden", "a path is too long");
+        goto cleanup;
+    }
+    if (run_all("golden", jobs, n, jobs_max, NULL, 0) != 0) {
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    for (int i = 0; i < n; i++) {
+        job *jb = &jobs[i];
+        /* a completed run (pass or fail verdict) is a golden; bad input or a
+         * divergence is not */
+        if (jb->exit_code == VD_EXIT_PASS || jb->exit_code == VD_EXIT_FAIL) {
+            if (install_golden(gdir, jb) != 0) {
+                fprintf(stderr, "%s: cannot install the new golden: %s\n", jb->golden,
+                        strerror(errno));
+                rc = VD_EXIT_INTERNAL;
+                continue;
+            }
+            printf("golden %s -> %s/ (verdict %s, %.2f s)\n", jb->scenario, jb->golden,
+                   jb->exit_code == 0 ? "pass" : "fail", jb->wall_s);
+        } else {
+            fprintf(stderr, "%s: the run did not complete (exit %d); %s/ unchanged\n",
+                    jb->scenario, jb->exit_code, jb->golden);
+            show_log(jb, stderr);
+            remove_tree(jb->outdir);
+            if (rc == 0 || (jb->exit_code == VD_EXIT_USAGE && rc != VD_EXIT_INTERNAL))
+                rc = jb->exit_code == VD_EXIT_USAGE ? VD_EXIT_USAGE : VD_EXIT_INTERNAL;
+        }
+    }
+cleanup:
+    if (logdir[0])
+        remove_tree(logdir);
+    free(jobs);
+    return rc;
+}
+
+/* ---- vdtest check -------------------------------------------------------------------- */
+
+static const char check_usage[] =
+    "usage: vdtest check SCENARIO.yaml... [--golden DIR] [--set PATH=VALUE]...\n"
+    "                    [-j N] [--tol FILE] [--junit FILE] [--json FILE]\n"
+    "                    [--keep DIR] [-q]\n"
+    "\n"
+    "Run each scenario and compare the result with its golden reference\n"
+    "(DIR/NAME, written by `vdtest golden`): every golden signal within its\n"
+    "tolerance tube, the verdict, the reason, the KPIs and the cones hit. With\n"
+    "--set the runs use the override and the goldens stay as they are: \"would\n"
+    "this change break the regression suite?\". A golden made from other\n"
+    "scenario or vehicle files (their SHA-256 differ) is reported as stale,\n"
+    "not as a physics change.\n"
+    "\n"
+    "Tolerances: --tol FILE, else DIR/NAME/tolerances.yaml, else\n"
+    "DIR/tolerances.yaml, else the built-in defaults (README \"Golden comparison\").\n"
+    "\n"
+    "Options:\n"
+    "  --golden DIR      the golden directory (default: golden)\n"
+    "  --set PATH=VALUE  override a parameter in every run (repeatable)\n"
+    "  -j N              runs at a time (default: the number of CPUs)\n"
+    "  --tol FILE        tolerance file for every scenario\n"
+    "  --junit FILE      write a JUnit XML report (a testcase per scenario)\n"
+    "  --json FILE       write JSON Lines (an object per scenario)\n"
+    "  --keep DIR        keep the results in DIR/NAME (default: removed)\n"
+    "  -q, --quiet       only failures and the closing line\n"
+    "  -h, --help        show this help\n"
+    "\n"
+    "With GITHUB_STEP_SUMMARY set, a Markdown table is appended to that file and\n"
+    "failures are printed as ::error annotations.\n"
+    "\n"
+    "Exit codes: 0 all within tolerance, 1 differences, a changed verdict or a\n"
+    "stale golden, 2 bad input (a missing or corrupt golden, a scenario that does\n"
+    "not load), 3 internal error.\n";
+
+enum { C_GOLDEN, C_SET, C_JOBS, C_TOL, C_JUNIT, C_JSON, C_KEEP, C_QUIET, C_HELP };
+static const vd_opt check_opts[] = {
+    [C_GOLDEN] = {"golden", 0, 1},
+    [C_SET] = {"set", 0, 1},
+    [C_JOBS] = {"jobs", 'j', 1},
+    [C_TOL] = {"tol", 0, 1},
+    [C_JUNIT] = {"junit", 0, 1},
+    [C_JSON] = {"json", 0, 1},
+    [C_KEEP] = {"keep", 0, 1},
+    [C_QUIET] = {"quiet", 'q', 0},
+    [C_HELP] = {"help", 'h', 0},
+    {0, 0, 0},
+};
+
+/* The golden's output rate (summary.json "output_rate_hz"), 0 if unknown. */
+static double golden_rate(const char *gsum)
+{
+    vd_jvalue v;
+    vd_error err;
+    double r = 0.0;
+    if (vd_jparse_file(gsum, &v, &err) != VD_OK)
+        return 0.0;
+    const vd_jvalue *x = vd_jget(&v, "output_rate_hz");
+    if (x && x->kind == VD_JNUMBER && x->number > 0)
+        r = x->number;
+    vd_jfree(&v);
+    return r;
+}
+
+/* Load the tolerance file for a scenario (see check_usage); NULL + message
+ * on error. */
+static int load_tol(const char *tol_opt, const job *jb, const char *gdir, vd_tol *tol,
+                    int *have)
+{
+    char path[PATH_MAX];
+    const char *use = tol_opt;
+    if (!use) {
+        pathf(path, sizeof path, "%s/tolerances.yaml", jb->golden);
+        if (vd_file_exists(path))
+            use = path;
+    }
+    if (!use) {
+        pathf(path, sizeof path, "%s/tolerances.yaml", gdir);
+        if (vd_file_exists(path))
+            use = path;
+    }
+    *have = 0;
+    if (!use) {
+        vd_tol_defaults(tol);
+        return 0;
+    }
+    vd_errlist errs;
+    memset(&errs, 0, sizeof errs);
+    if (vd_tol_load(use, tol, &errs) != VD_OK) {
+        vd_print_errors(&errs);
+        return -1;
+    }
+    *have = 1;
+    return 0;
+}
+
+static int write_report(const char *path, const char *text)
+{
+    vd_error err;
+    if (vd_write_file_atomic(path, text, strlen(text), &err) != VD_OK) {
+        vd_print_error(&err);
+        return -1;
+    }
+    return 0;
+}
+
+int vd_cmd_check(int argc, char **argv)
+{
+    const char *gdir = "golden", *tol_opt = NULL, *junit = NULL, *json = NULL, *keep = NULL;
+    const char *sets[MAX_SETS];
+    int n_sets = 0, quiet = 0, jobs_max = cpu_count(), n = 0, rc = VD_EXIT_PASS;
+    job *jobs = calloc((size_t)(argc > 0 ? argc : 1), sizeof *jobs);
+    vd_compare *cmp = calloc((size_t)(argc > 0 ? argc : 1), sizeof *cmp);
+    const vd_compare **list = calloc((size_t)(argc > 0 ? argc : 1), sizeof *list);
+    char workdir[PATH_MAX] = "";
+    int n_cmp = 0;
+    if (!jobs || !cmp || !list) {
+        fprintf(stderr, "vdtest check: out of memory\n");
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    vd_optparse p;
+    vd_opt_init(&p, argc, argv);
+    int k;
+    while ((k = vd_opt_next(&p, check_opts)) != VD_OPT_END) {
+        switch (k) {
+        case VD_OPT_ERROR:
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        case VD_OPT_POSITIONAL:
+            jobs[n].scenario = p.arg;
+            base_name(p.arg, jobs[n].name, sizeof jobs[n].name);
+            n++;
+            break;
+        case C_GOLDEN:
+            gdir = p.arg;
+            break;
+        case C_SET:
+            if (!strchr(p.arg, '=') || p.arg[0] == '=') {
+                rc = vd_usage_error("check", "--set '%s': expected PATH=VALUE", p.arg);
+                goto cleanup;
+            }
+            if (n_sets >= MAX_SETS) {
+                rc = vd_usage_error("check", "more than %d --set options", MAX_SETS);
+                goto cleanup;
+            }
+            sets[n_sets++] = p.arg;
+            break;
+        case C_JOBS:
+            if ((rc = parse_jobs("check", p.arg, &jobs_max)) != 0)
+                goto cleanup;
+            break;
+        case C_TOL:
+            tol_opt = p.arg;
+            break;
+        case C_JUNIT:
+            junit = p.arg;
+            break;
+        case C_JSON:
+            json = p.arg;
+            break;
+        case C_KEEP:
+            keep = p.arg;
+            break;
+        case C_QUIET:
+            quiet = 1;
+            break;
+        case C_HELP:
+            fputs(check_usage, stdout);
+            goto cleanup;
+        }
+    }
+    if (n == 0) {
+        rc = vd_usage_error("check", "no scenario given");
+        goto cleanup;
+    }
+    if ((rc = check_unique("check", jobs, n)) != 0)
+        goto cleanup;
+    /* inputs first: every scenario file and every golden must be there */
+    for (int i = 0; i < n; i++) {
+        job *jb = &jobs[i];
+        pathf(jb->golden, sizeof jb->golden, "%s/%s", gdir, jb->name);
+        char gsum[PATH_MAX];
+        pathf(gsum, sizeof gsum, "%s/summary.json", jb->golden);
+        if (!vd_file_exists(jb->scenario)) {
+            fprintf(stderr, "%s: no such scenario file\n", jb->scenario);
+            rc = VD_EXIT_USAGE;
+        } else if (!vd_file_exists(gsum)) {
+            fprintf(stderr, "%s: no golden for %s (make one with: vdtest golden %s)\n", gsum,
+                    jb->scenario, jb->scenario);
+            rc = VD_EXIT_USAGE;
+        }
+        jb->rate = vd_file_exists(gsum) ? golden_rate(gsum) : 0.0;
+        jb->exit_code = -1;
+    }
+    if (rc != 0)
+        goto cleanup;
+    if (tol_opt) { /* a bad --tol file is bad input before anything runs */
+        vd_tol t;
+        vd_errlist errs;
+        memset(&errs, 0, sizeof errs);
+        if (vd_tol_load(tol_opt, &t, &errs) != VD_OK) {
+            vd_print_errors(&errs);
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+        vd_tol_free(&t);
+    }
+    /* where the runs go */
+    vd_error err;
+    if (keep) {
+        if (vd_mkdir_p(keep, &err) != VD_OK) {
+            vd_print_error(&err);
+            rc = VD_EXIT_INTERNAL;
+            goto cleanup;
+        }
+        pathf(workdir, sizeof workdir, "%s", keep);
+    } else {
+        const char *tmp = getenv("TMPDIR");
+        pathf(workdir, sizeof workdir, "%s/vdtest-check-XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
+        if (!mkdtemp(workdir)) {
+            fprintf(stderr, "vdtest check: cannot create a work directory %s: %s\n", workdir,
+                    strerror(errno));
+            workdir[0] = '\0';
+            rc = VD_EXIT_INTERNAL;
+            goto cleanup;
+        }
+    }
+    for (int i = 0; i < n; i++) {
+        job *jb = &jobs[i];
+        pathf(jb->outdir, sizeof jb->outdir, "%s/%s", workdir, jb->name);
+        pathf(jb->log, sizeof jb->log, "%s/%s.log", workdir, jb->name);
+    }
+    if (path_overflow) {
+        rc = vd_usage_error("check", "a path is too long");
+        goto cleanup;
+    }
+    double t_start = wall_now();
+    if (run_all("check", jobs, n, jobs_max, sets, n_sets) != 0) {
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    int n_pass = 0, n_fail = 0, n_err = 0, n_stale = 0;
+    for (int i = 0; i < n; i++) {
+        job *jb = &jobs[i];
+        vd_compare *c = &cmp[n_cmp];
+        if (jb->exit_code == VD_EXIT_USAGE || jb->exit_code < 0 || jb->exit_code > 3) {
+            /* the scenario did not load (or the child died): nothing to compare */
+            fprintf(stderr, "ERROR %s: the run %s (exit %d)\n", jb->name,
+                    jb->exit_code == VD_EXIT_USAGE ? "rejected its input" : "did not finish",
+                    jb->exit_code);
+            show_log(jb, stderr);
+            n_err++;
+            vd_compare_init(c, jb->outdir, jb->golden);
+            snprintf(c->name, sizeof c->name, "%s", jb->name);
+            c->status = VD_CMP_ERROR;
+            add_error(&c->errors, jb->scenario, jb->exit_code == VD_EXIT_USAGE
+                                                    ? "the scenario does not load"
+                                                    : "the run did not finish");
+            list[n_cmp++] = c;
+            continue;
+        }
+        vd_tol tol;
+        int tol_file = 0;
+        if (load_tol(tol_opt, jb, gdir, &tol, &tol_file) != 0) {
+            n_err++;
+            vd_compare_init(c, jb->outdir, jb->golden);
+            snprintf(c->name, sizeof c->name, "%s", jb->name);
+            c->status = VD_CMP_ERROR;
+            add_error(&c->errors, jb->golden, "bad tolerance file");
+            list[n_cmp++] = c;
+            continue;
+        }
+        vd_compare_opts o;
+        memset(&o, 0, sizeof o);
+        o.tol = &tol;
+        o.name = jb->name;
+        double t0 = wall_now();
+        vd_compare_paths(jb->outdir, jb->golden, &o, c);
+        c->time_s = jb->wall_s + (wall_now() - t0);
+        if (tol_file)
+            vd_tol_free(&tol);
+        list[n_cmp++] = c;
+        int stale_inputs = c->stale & (VD_STALE_SCENARIO | VD_STALE_VEHICLE);
+        if (c->status == VD_CMP_ERROR)
+            n_err++;
+        else if (stale_inputs)
+            n_stale++;
+        else if (c->status == VD_CMP_FAIL)
+            n_fail++;
+        else
+            n_pass++;
+        if (stale_inputs && c->status != VD_CMP_ERROR) {
+            const char *why = c->stale_why[0] ? c->stale_why : "stale: inputs changed";
+            printf("STALE %s: %s since the golden was made (not compared as physics); "
+                   "regenerate with `vdtest golden %s`\n",
+                   jb->name, why, jb->scenario);
+            continue;
+        }
+        if (c->status != VD_CMP_PASS || !quiet)
+            vd_report_human(stdout, c, c->status != VD_CMP_PASS);
+    }
+    printf("check: %d scenario%s, %d passed, %d failed, %d stale, %d errors (%.1f s)\n", n,
+           n == 1 ? "" : "s", n_pass, n_fail, n_stale, n_err, wall_now() - t_start);
+    if (n_err)
+        rc = VD_EXIT_USAGE;
+    else if (n_fail || n_stale)
+        rc = VD_EXIT_FAIL;
+    if (junit) {
+        char *x = vd_report_junit(list, n_cmp, "vdtest check");
+        if (!x || write_report(junit, x) != 0)
+            rc = VD_EXIT_INTERNAL;
+        free(x);
+    }
+    if (json) {
+        size_t len = 0, cap = 1;
+        char *all = calloc(1, 1);
+        for (int i = 0; all && i < n_cmp; i++) {
+            char *l = vd_report_jsonl(list[i]);
+            if (!l) {
+                free(all);
+                all = NULL;
+                break;
+            }
+            size_t ll = strlen(l);
+            if (len + ll + 1 > cap) {
+                cap = 2 * (len + ll + 1);
+                char *g = realloc(all, cap);
+                if (!g) {
+                    free(all);
+                    free(l);
+                    all = NULL;
+                    break;
+                }
+                all = g;
+            }
+            memcpy(all + len, l, ll + 1);
+            len += ll;
+            free(l);
+        }
+        if (!all || write_report(json, all) != 0)
+            rc = VD_EXIT_INTERNAL;
+        free(all);
+    }
+    const char *gh = getenv("GITHUB_STEP_SUMMARY");
+    if (gh && gh[0]) {
+        if (vd_report_github(list, n_cmp, gh, stdout, &err) != VD_OK) {
+            vd_print_error(&err);
+            rc = VD_EXIT_INTERNAL;
+        }
+    }
+cleanup:
+    if (workdir[0] && !keep)
+        remove_tree(workdir);
+    for (int i = 0; i < n_cmp; i++)
+        vd_compare_free(&cmp[i]);
+    free(list);
+    free(cmp);
+    free(jobs);
+    return rc;
+}
