@@ -30,6 +30,10 @@ void gbuf_free(gbuf *b);
  * ... or out of range). */
 enum { GNUM_OK = 0, GNUM_SYNTAX = 1, GNUM_NONFINITE = 2 };
 int gnum_parse(const char *s, size_t n, double *out, int *decimals);
+/* The longest number of that grammar at s (before end); *stop after it.
+ * GNUM_OK, GNUM_SYNTAX (no number there), GNUM_NONFINITE (a spelling of NaN
+ * or Inf, *stop after the word; or out of range). */
+int gnum_scan(const char *s, const char *end, double *out, int *decimals, const char **stop);
 
 /* Read a whole regular file (at most max bytes) into a malloc'd buffer with
  * a NUL after the data. Errors "PATH: message". */

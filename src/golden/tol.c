@@ -125,9 +125,10 @@ static int read_value(tload *L, const char *where, const cfg_node *n, enum vkind
     char what[96];
     cfg_node_describe(n, what, sizeof what);
     int auto_ok = !kpi && k != V_RTOL;
-    const char *expect = k == V_DT      ? "a time >= 0 (s, or with a unit: 20 ms)"
-                         : k == V_RTOL  ? "a number >= 0 (0.001, or 0.1%)"
-                                        : "a plain number >= 0 in the signal's unit";
+    const char *expect = k == V_DT     ? "a time >= 0 (s, or with a unit: 20 ms)"
+                         : k == V_RTOL ? "a number >= 0 (0.001, or 0.1%)"
+                         : kpi         ? "a plain number >= 0 in the KPI's unit"
+                                       : "a plain number >= 0 in the signal's unit";
     if (!n || n->kind != CFG_SCALAR || cfg_scalar_is_null(n)) {
         terr(L, n, "%s: expected %s%s, found %s", where, expect, auto_ok ? " or auto" : "", what);
         return -1;
@@ -146,6 +147,12 @@ static int read_value(tload *L, const char *where, const cfg_node *n, enum vkind
     }
     cfg_uparse up;
     cfg_ures r = cfg_units_parse(n->text, k == V_DT ? VD_DIM_TIME : VD_DIM_NONE, &up);
+    int plain = k == V_ATOL || k == V_NOMINAL;
+    if (plain && (up.has_unit || r == CFG_U_UNKNOWN_UNIT || r == CFG_U_WRONG_DIM)) {
+        terr(L, n, "%s: a plain number in the %s's unit (no unit, no %%), found %s", where,
+             kpi ? "KPI" : "signal", what);
+        return -1;
+    }
     if (r != CFG_U_OK) {
         char why[256];
         double v;
@@ -155,11 +162,6 @@ static int read_value(tload *L, const char *where, const cfg_node *n, enum vkind
                  what);
         else
             terr(L, n, "%s: %s", where, why);
-        return -1;
-    }
-    if ((k == V_ATOL || k == V_NOMINAL) && up.has_unit) {
-        terr(L, n, "%s: a plain number in the signal's unit (no unit, no %%), found %s", where,
-             what);
         return -1;
     }
     if (up.value < 0) {

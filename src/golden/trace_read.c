@@ -45,9 +45,34 @@ static vd_status grow(char **buf, size_t *cap, size_t need, const char *path, vd
     return VD_OK;
 }
 
+/* The gzip trailer's ISIZE (uncompressed size mod 2^32, of the last member):
+ * a hint for the buffer, never trusted. */
+static size_t gzip_size_hint(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    unsigned char b[4];
+    size_t hint = 0;
+    if (fseek(f, -4, SEEK_END) == 0 && fread(b, 1, 4, f) == 4)
+        hint = (size_t)b[0] | (size_t)b[1] << 8 | (size_t)b[2] << 16 | (size_t)b[3] << 24;
+    fclose(f);
+    return hint < ((size_t)256 << 20) ? hint : 0;
+}
+
+/* zlib's message without the "PATH: " it puts in front. */
+static const char *zmsg(const char *msg, const char *path)
+{
+    size_t n = strlen(path);
+    if (msg && strncmp(msg, path, n) == 0 && msg[n] == ':' && msg[n + 1] == ' ')
+        return msg + n + 2;
+    return msg ? msg : "unknown zlib error";
+}
+
 /* Decompress a gzip file completely. */
 static vd_status read_gzip(const char *path, char **out, size_t *outlen, vd_error *err)
 {
+    size_t hint = gzip_size_hint(path);
     gzFile g = gzopen(path, "rb");
     if (!g)
         return vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot open: %s",
@@ -56,10 +81,16 @@ static vd_status read_gzip(const char *path, char **out, size_t *outlen, vd_erro
     char *buf = NULL;
     size_t cap = 0, len = 0;
     vd_status st = VD_OK;
+    /* room for the whole text and one more read (which then finds the end) */
+    if ((st = grow(&buf, &cap, hint + 4096, path, err)) != VD_OK) {
+        gzclose(g);
+        return st;
+    }
     for (;;) {
-        if ((st = grow(&buf, &cap, len + 65536, path, err)) != VD_OK)
+        if (cap - len < 4096 && (st = grow(&buf, &cap, len + 65536, path, err)) != VD_OK)
             break;
-        int r = gzread(g, buf + len, 65536);
+        size_t want = cap - len > (1u << 30) ? (1u << 30) : cap - len;
+        int r = gzread(g, buf + len, (unsigned)want);
         if (r < 0) {
             int errnum;
             const char *msg = gzerror(g, &errnum);
@@ -67,7 +98,7 @@ static vd_status read_gzip(const char *path, char **out, size_t *outlen, vd_erro
                 buf[len] = '\0';
             st = vd_error_set(err, VD_ERR_INPUT, path, len ? line_at(buf, len) : 1, 0,
                               "corrupt gzip data: %s",
-                              errnum == Z_ERRNO ? strerror(errno) : msg);
+                              errnum == Z_ERRNO ? strerror(errno) : zmsg(msg, path));
             break;
         }
         if (r == 0) {
@@ -81,7 +112,7 @@ static vd_status read_gzip(const char *path, char **out, size_t *outlen, vd_erro
                                   "%s: %s",
                                   errnum == Z_BUF_ERROR ? "truncated gzip stream"
                                                         : "corrupt gzip data",
-                                  errnum == Z_ERRNO ? strerror(errno) : msg);
+                                  errnum == Z_ERRNO ? strerror(errno) : zmsg(msg, path));
             }
             break;
         }
@@ -375,6 +406,37 @@ vd_status vd_tracefile_read(const char *path, vd_tracefile *t, vd_error *err)
         int line = (int)(r + 3 > INT32_MAX ? INT32_MAX : r + 3);
         const char *e = memchr(p, '\n', len - (size_t)(p - text));
         const char *ec = e > p && e[-1] == '\r' ? e - 1 : e;
+        /* the fast path: numbers scanned in place, each followed by a comma
+           (the last by the end of the line) */
+        const char *q = p;
+        int c = 0;
+        for (; c < ncols; c++) {
+            double v;
+            int dec;
+            const char *stop;
+            if (gnum_scan(q, ec, &v, &dec, &stop) != GNUM_OK)
+                break;
+            if (c + 1 < ncols ? (stop >= ec || *stop != ',') : stop != ec)
+                break;
+            t->data[(size_t)c * nrows + r] = v;
+            if (dec > t->decimals[c])
+                t->decimals[c] = dec;
+            q = stop + 1;
+        }
+        if (c == ncols) {
+            double tv = t->data[r];
+            if (tv < prev_t) {
+                st = vd_error_set(err, VD_ERR_INPUT, path, line, 0,
+                                  "time %.10g s is before the previous row's %.10g s "
+                                  "(time must not decrease)",
+                                  tv, prev_t);
+                goto cleanup;
+            }
+            prev_t = tv;
+            p = e + 1;
+            continue;
+        }
+        /* something is wrong with this row: find what, field by field */
         int n = split(p, ec, fs, fl, ncols);
         if (n != ncols) {
             if (ec == p)
@@ -386,11 +448,9 @@ vd_status vd_tracefile_read(const char *path, vd_tracefile *t, vd_error *err)
                                   n > ncols ? "more than " : "", n > ncols ? ncols : n, ncols);
             goto cleanup;
         }
-        for (int c = 0; c < ncols; c++) {
+        for (c = 0; c < ncols; c++) {
             double v;
-            int dec;
-            int res = fl[c] > TRACE_MAX_FIELD ? GNUM_SYNTAX
-                                               : gnum_parse(fs[c], fl[c], &v, &dec);
+            int res = gnum_parse(fs[c], fl[c], &v, NULL);
             if (res != GNUM_OK) {
                 char shown[64];
                 show_field(shown, sizeof shown, fs[c], fl[c]);
@@ -407,20 +467,10 @@ vd_status vd_tracefile_read(const char *path, vd_tracefile *t, vd_error *err)
                                       t->names[c]);
                 goto cleanup;
             }
-            t->data[(size_t)c * nrows + r] = v;
-            if (dec > t->decimals[c])
-                t->decimals[c] = dec;
         }
-        double tv = t->data[r];
-        if (tv < prev_t) {
-            st = vd_error_set(err, VD_ERR_INPUT, path, line, 0,
-                              "time %.10g s is before the previous row's %.10g s "
-                              "(time must not decrease)",
-                              tv, prev_t);
-            goto cleanup;
-        }
-        prev_t = tv;
-        p = e + 1;
+        /* not reached: the fast path accepts every row the fields accept */
+        st = vd_error_set(err, VD_ERR_INTERNAL, path, line, 0, "row not parsed");
+        goto cleanup;
     }
     t->sample_dt = median_step(t->data, nrows);
 cleanup:

@@ -136,8 +136,11 @@ vd_status vd_tube_eval(const double *t, const double *y, const double *h, size_t
                 lb = INFINITY;
             }
         }
-        U = fmax(U, fmax(ua, ub));
-        L = fmin(L, fmin(la, lb));
+        /* (no fmax: it is a call for its NaN rules; no NaN here) */
+        U = ua > U ? ua : U;
+        U = ub > U ? ub : U;
+        L = la < L ? la : L;
+        L = lb < L ? lb : L;
         hi[j] = U;
         lo[j] = L;
     }

@@ -114,92 +114,89 @@ static int lower_eq(const char *s, size_t n, const char *word)
     return 1;
 }
 
-int gnum_parse(const char *s, size_t n, double *out, int *decimals)
+int gnum_scan(const char *s, const char *end, double *out, int *decimals, const char **stop)
 {
-    size_t i = 0;
+    const char *p = s;
+    *stop = s;
     int neg = 0;
-    if (i < n && (s[i] == '-' || s[i] == '+')) {
-        neg = s[i] == '-';
-        i++;
+    if (p < end && (*p == '-' || *p == '+')) {
+        neg = *p == '-';
+        p++;
     }
-    /* the spellings of non-finite values printf and other tools use */
-    if (lower_eq(s + i, n - i, "nan") || lower_eq(s + i, n - i, "inf") ||
-        lower_eq(s + i, n - i, "infinity"))
-        return GNUM_NONFINITE;
-    if (neg == 0 && i > 0)
+    if (p < end && (*p == 'n' || *p == 'N' || *p == 'i' || *p == 'I')) {
+        /* the spellings of non-finite values printf and other tools use */
+        const char *w = p;
+        while (w < end && ((*w >= 'a' && *w <= 'z') || (*w >= 'A' && *w <= 'Z')))
+            w++;
+        size_t wl = (size_t)(w - p);
+        if (lower_eq(p, wl, "nan") || lower_eq(p, wl, "inf") || lower_eq(p, wl, "infinity")) {
+            *stop = w;
+            return GNUM_NONFINITE;
+        }
+        return GNUM_SYNTAX;
+    }
+    if (neg == 0 && p > s)
         return GNUM_SYNTAX; /* a leading '+' */
     /* Clinger's fast path: up to 19 significant digits in an integer, an
        exact power of ten, one correctly rounded operation. */
     uint64_t mant = 0;
-    int ndig = 0;     /* significant digits accumulated */
-    int dropped = 0;  /* integer digits beyond 19 (scale up) */
-    int frac = 0;     /* digits after the point */
-    int inexact = 0;  /* digits beyond 19 were not zero */
-    size_t start = i;
-    if (i < n && s[i] == '0') {
-        i++;
-    } else if (i < n && is_digit(s[i]) && s[i] != '0') {
-        while (i < n && is_digit(s[i])) {
+    int ndig = 0;    /* significant digits accumulated */
+    int dropped = 0; /* integer digits beyond 19 (scale up) */
+    int frac = 0;    /* fraction digits accumulated */
+    long fd = 0;     /* fraction digits written */
+    int inexact = 0; /* digits beyond 19 were not zero */
+    if (p < end && *p == '0') {
+        p++;
+    } else if (p < end && *p >= '1' && *p <= '9') {
+        while (p < end && is_digit(*p)) {
             if (ndig < 19) {
-                mant = mant * 10 + (uint64_t)(s[i] - '0');
-                if (mant)
-                    ndig++;
+                mant = mant * 10 + (uint64_t)(*p - '0');
+                ndig += mant != 0;
             } else {
                 dropped++;
-                inexact |= s[i] != '0';
+                inexact |= *p != '0';
             }
-            i++;
+            p++;
         }
     } else {
         return GNUM_SYNTAX;
     }
-    if (i < n && s[i] == '.') {
-        i++;
-        if (i >= n || !is_digit(s[i]))
+    if (p < end && *p == '.') {
+        p++;
+        if (p >= end || !is_digit(*p))
             return GNUM_SYNTAX;
-        while (i < n && is_digit(s[i])) {
+        while (p < end && is_digit(*p)) {
             if (ndig < 19) {
-                mant = mant * 10 + (uint64_t)(s[i] - '0');
-                if (mant)
-                    ndig++;
+                mant = mant * 10 + (uint64_t)(*p - '0');
+                ndig += mant != 0;
                 frac++;
             } else {
-                inexact |= s[i] != '0';
+                inexact |= *p != '0';
             }
-            i++;
+            fd++;
+            p++;
         }
     }
     long exp10 = 0;
-    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
-        i++;
+    if (p < end && (*p == 'e' || *p == 'E')) {
+        p++;
         int eneg = 0;
-        if (i < n && (s[i] == '+' || s[i] == '-')) {
-            eneg = s[i] == '-';
-            i++;
+        if (p < end && (*p == '+' || *p == '-')) {
+            eneg = *p == '-';
+            p++;
         }
-        if (i >= n || !is_digit(s[i]))
+        if (p >= end || !is_digit(*p))
             return GNUM_SYNTAX;
-        while (i < n && is_digit(s[i])) {
+        while (p < end && is_digit(*p)) {
             if (exp10 < 100000)
-                exp10 = exp10 * 10 + (s[i] - '0');
-            i++;
+                exp10 = exp10 * 10 + (*p - '0');
+            p++;
         }
         if (eneg)
             exp10 = -exp10;
     }
-    if (i != n)
-        return GNUM_SYNTAX;
+    *stop = p;
     if (decimals) {
-        /* digits after the point as written (also those not accumulated) */
-        const char *dot = memchr(s + start, '.', n - start);
-        long fd = 0;
-        if (dot) {
-            const char *p = dot + 1;
-            while (p < s + n && is_digit(*p)) {
-                fd++;
-                p++;
-            }
-        }
         long d = fd - exp10;
         *decimals = d > 1000 ? 1000 : d < -1000 ? -1000 : (int)d;
     }
@@ -216,6 +213,7 @@ int gnum_parse(const char *s, size_t n, double *out, int *decimals)
     } else {
         /* the general case: strtod on a NUL-terminated copy (the program
            never changes LC_NUMERIC from "C") */
+        size_t n = (size_t)(p - s);
         char stack[128];
         char *tmp = n < sizeof stack ? stack : malloc(n + 1);
         if (!tmp)
@@ -233,6 +231,17 @@ int gnum_parse(const char *s, size_t n, double *out, int *decimals)
         return GNUM_OK;
     }
     *out = neg ? -v : v;
+    return GNUM_OK;
+}
+
+int gnum_parse(const char *s, size_t n, double *out, int *decimals)
+{
+    const char *stop;
+    int r = gnum_scan(s, s + n, out, decimals, &stop);
+    if (r == GNUM_NONFINITE)
+        return stop == s + n ? GNUM_NONFINITE : GNUM_SYNTAX;
+    if (r != GNUM_OK || stop != s + n)
+        return GNUM_SYNTAX;
     return GNUM_OK;
 }
 
