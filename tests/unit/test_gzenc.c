@@ -177,7 +177,7 @@ TEST(gzenc_csv_text_near_entropy)
     if (!txt)
         return;
     uint64_t seed = 777;
-    while (n + 64 < cap) {
+    while (n + 128 < cap) { /* a row is at most 8 x 10 bytes */
         for (int c = 0; c < 8; c++) {
             double v = ((double)(gz_rng(&seed) >> 11) / 9007199254740992.0 - 0.5) * 2000.0;
             n += (size_t)snprintf(txt + n, cap - n, "%.3f%c", v, c == 7 ? '\n' : ',');
