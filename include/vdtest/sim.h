@@ -35,6 +35,9 @@ typedef struct vd_run_options {
     vd_format format;
     double output_rate; /* <= 0: scenario's */
     double dt;          /* <= 0: scenario's */
+    /* closed-loop courses: the cones (position, hit) and the CG set point
+     * as CSV (kind,x,y,s,r,hit), for plots; NULL: none */
+    const char *course_path;
 } vd_run_options;
 
 /* Run the scenario with the vehicle. Writes the trace (committed only on

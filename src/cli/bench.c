@@ -197,8 +197,8 @@ int vd_cmd_bench(int argc, char **argv)
         double rate = BENCH_RATE;
         if (rate * sc->simulation.dt > 1.0)
             rate = 1.0 / sc->simulation.dt;
-        vd_run_options with = {trace, VD_FMT_CSV_GZ, rate, sc->simulation.dt};
-        vd_run_options without = {NULL, VD_FMT_CSV_GZ, rate, sc->simulation.dt};
+        vd_run_options with = {trace, VD_FMT_CSV_GZ, rate, sc->simulation.dt, NULL};
+        vd_run_options without = {NULL, VD_FMT_CSV_GZ, rate, sc->simulation.dt, NULL};
         vd_status st;
         double warm;
         /* one untimed warm-up run (page faults, caches) */

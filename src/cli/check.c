@@ -418,6 +418,9 @@ int vd_cmd_golden(int argc, char **argv)
         /* a completed run (pass or fail verdict) is a golden; bad input or a
          * divergence is not */
         if (jb->exit_code == VD_EXIT_PASS || jb->exit_code == VD_EXIT_FAIL) {
+            char extra[PATH_MAX]; /* a golden is the trace and the summary */
+            pathf(extra, sizeof extra, "%s/course.csv", jb->outdir);
+            unlink(extra);
             if (install_golden(gdir, jb) != 0) {
                 fprintf(stderr, "%s: cannot install the new golden: %s\n", jb->golden,
                         strerror(errno));

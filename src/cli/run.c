@@ -77,6 +77,7 @@ typedef struct run_ctx {
     char trace_path[2100];
     char other_trace[2100];
     char summary_path[2100];
+    char course_path[2100];
     char sc_hash[65], veh_hash[65];
 } run_ctx;
 
@@ -118,6 +119,13 @@ static vd_status write_summary(const run_ctx *c, const run_args *a, const char *
         vd_json_number(&j, r->kpis[i].name, r->kpis[i].value);
     vd_json_end_object(&j);
     /* closed-loop courses: the cones hit, by index (course order) */
+    /* the vehicle's outline about its CG (for plots of the course) */
+    vd_json_begin_object(&j, "footprint");
+    vd_json_number(&j, "front_m", c->veh.cg_to_front_axle + c->veh.dimensions.front_overhang);
+    vd_json_number(&j, "rear_m", c->veh.wheelbase - c->veh.cg_to_front_axle +
+                                     c->veh.dimensions.rear_overhang);
+    vd_json_number(&j, "width_m", c->veh.dimensions.width);
+    vd_json_end_object(&j);
     vd_json_begin_array(&j, "hit_cones");
     for (int i = 0; i < r->n_hit_cones; i++)
         vd_json_int(&j, NULL, r->hit_cones[i]);
@@ -361,13 +369,17 @@ int vd_cmd_run(int argc, char **argv)
     snprintf(c->trace_path, sizeof c->trace_path, "%s/%s", c->dir, tname);
     snprintf(c->other_trace, sizeof c->other_trace, "%s/%s", c->dir, oname);
     snprintf(c->summary_path, sizeof c->summary_path, "%s/summary.json", c->dir);
+    snprintf(c->course_path, sizeof c->course_path, "%s/course.csv", c->dir);
+    /* a course of an earlier run in this directory would not belong here */
+    if (unlink(c->course_path) != 0 && errno != ENOENT)
+        fprintf(stderr, "%s: cannot remove stale course: %s\n", c->course_path, strerror(errno));
     if (vd_mkdir_p(c->dir, &err) != VD_OK) {
         vd_print_error(&err);
         rc = VD_EXIT_INTERNAL;
         goto cleanup;
     }
 
-    vd_run_options ro = {c->trace_path, fmt, rate, dt};
+    vd_run_options ro = {c->trace_path, fmt, rate, dt, c->course_path};
     st = vd_run(&c->sc, &c->veh, &ro, &c->res, &err);
     /* a trace of the other format from an earlier run would not belong to
      * this summary */

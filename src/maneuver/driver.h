@@ -91,6 +91,16 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
 /* Sine with dwell, SIS run: the angle found (0 when 0.3 g was not reached). */
 double vd_man_sis_angle(const vd_man_state *ms);
 
+/* The course of a closed-loop maneuver as CSV, written atomically:
+ *   kind,x,y,s,r,hit
+ *   cone,X,Y,S,R,0|1            one row per cone (inertial position, station,
+ *                               offset; hit by the footprint)
+ *   setpoint,X,Y,S,R,           the CG set point every 0.5 m over the test
+ *                               section and 20 m either side
+ * Returns 0 without writing anything when the maneuver has no course. */
+vd_status vd_man_write_course(const vd_man_state *ms, const vd_road *road, const char *path,
+                              vd_error *err);
+
 /* Simulated time the maneuver needs at most (duration, or the sum of the
  * steady-circle points). */
 double vd_man_duration(const vd_scenario *sc);

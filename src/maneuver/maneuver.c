@@ -3,11 +3,13 @@
  * scenario's criteria. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "driver.h"
 #include "vdtest/maneuver.h"
 #include "vdtest/vmath.h"
+#include "vdtest/io.h"
 
 #define G_ACC 9.80665
 #define DEG (180.0 / 3.14159265358979323846)
@@ -815,4 +817,36 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
 double vd_man_sis_angle(const vd_man_state *ms)
 {
     return fabs(ms->sis_found);
+}
+
+vd_status vd_man_write_course(const vd_man_state *ms, const vd_road *road, const char *path,
+                              vd_error *err)
+{
+    const vd_course *c = &ms->course;
+    int has_path = c->slalom || c->n_holds > 0;
+    if (c->n_cones == 0 && !has_path)
+        return VD_OK;
+    double s0 = c->s_begin - 20.0, s1 = c->s_end + 20.0;
+    if (s0 < 0.0)
+        s0 = 0.0;
+    long n_sp = has_path && s1 > s0 ? (long)((s1 - s0) / 0.5) + 1 : 0;
+    if (n_sp > 20000)
+        n_sp = 20000;
+    size_t cap = 64 + (size_t)(c->n_cones + n_sp) * 128, len = 0;
+    char *buf = malloc(cap);
+    if (!buf)
+        return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+    len += (size_t)snprintf(buf + len, cap - len, "kind,x,y,s,r,hit\n");
+    for (int i = 0; i < c->n_cones; i++)
+        len += (size_t)snprintf(buf + len, cap - len, "cone,%.4f,%.4f,%.4f,%.4f,%d\n", c->cx[i],
+                                c->cy[i], c->cones[i].s, c->cones[i].r, ms->cone_hit[i] ? 1 : 0);
+    for (long k = 0; k < n_sp; k++) {
+        double s = s0 + 0.5 * (double)k, r, dr, ddr, x, y, h, kap;
+        vd_course_offset(c, s, &r, &dr, &ddr);
+        vd_road_point(road, s, r, &x, &y, &h, &kap);
+        len += (size_t)snprintf(buf + len, cap - len, "setpoint,%.4f,%.4f,%.4f,%.4f,\n", x, y, s, r);
+    }
+    vd_status st = vd_write_file_atomic(path, buf, len, err);
+    free(buf);
+    return st;
 }

@@ -234,6 +234,8 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
         if (st != VD_OK)
             goto cleanup;
     }
+    if (opt && opt->course_path)
+        st = vd_man_write_course(ms, &road, opt->course_path, err);
 cleanup:
     if (tr)
         vd_trace_abort(tr);
@@ -256,6 +258,7 @@ static vd_status entry_speed_search(const vd_scenario *sc, const vd_vehicle_para
     if (opt) {
         quiet = *opt;
         quiet.trace_path = NULL;
+        quiet.course_path = NULL;
     }
     double best = -1.0, cpu = 0.0;
     int tried = 0;
@@ -319,6 +322,7 @@ vd_status vd_run(const vd_scenario *sc, const vd_vehicle_params *veh, const vd_r
     if (opt) {
         quiet = *opt;
         quiet.trace_path = NULL;
+        quiet.course_path = NULL;
     }
     vd_man_pre pre = {1, 0.0};
     double sis = 0.0;

@@ -264,3 +264,32 @@ for line in sys.stdin:
     [ ! -e d/trace.csv.gz ]
     [ "$(json d/summary.json 'j["verdict"]')" = error ]
 }
+
+@test "a closed-loop run writes course.csv: its cones (hit flags as in the summary) and the set point" {
+    run "$VDTEST" run "$SRC/scenarios/iso3888-1-dlc-80.yaml" --set maneuver.initial_speed=110km/h -o "$BATS_TEST_TMPDIR/d"
+    [ "$status" -eq 1 ]   # far too fast: cones go down
+    local c="$BATS_TEST_TMPDIR/d/course.csv"
+    [ "$(head -1 "$c")" = "kind,x,y,s,r,hit" ]
+    python3 - "$c" "$BATS_TEST_TMPDIR/d/summary.json" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+s = json.load(open(sys.argv[2]))
+cones = [r for r in rows if r["kind"] == "cone"]
+sp = [r for r in rows if r["kind"] == "setpoint"]
+hit = [i for i, r in enumerate(cones) if r["hit"] == "1"]
+assert hit == s["hit_cones"], (hit, s["hit_cones"])
+assert s["kpis"]["cone_hits"] == len(hit) > 0
+# straight road: inertial position = (station, offset); set point every 0.5 m
+assert all(abs(float(r["x"]) - float(r["s"])) < 1e-3 and abs(float(r["y"]) - float(r["r"])) < 1e-3 for r in rows[:50])
+ds = [float(b["s"]) - float(a["s"]) for a, b in zip(sp, sp[1:])]
+assert len(sp) > 100 and max(abs(d - 0.5) for d in ds) < 1e-9
+# the lane change: the set point reaches the avoidance lane's centre (3.5 m)
+assert abs(max(float(r["r"]) for r in sp) - 3.5) < 1e-9
+f = s["footprint"]
+assert 4.0 < f["front_m"] + f["rear_m"] < 5.0 and 1.6 < f["width_m"] < 2.0
+PY
+    # an open-loop maneuver has no course, and a stale one is removed
+    run "$VDTEST" run "$SRC/scenarios/step-steer-80.yaml" -o "$BATS_TEST_TMPDIR/d"
+    [ "$status" -eq 0 ]
+    [ ! -e "$c" ]
+}
