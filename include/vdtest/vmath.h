@@ -1,4 +1,4 @@
-/* vdtest — sine and cosine for the step's hot path.
+/* vdtest — sine, cosine and arc tangent for the step's hot path.
  *
  * Why not libm: glibc's sincos costs ~115 instructions per call here
  * (callgrind), and the step takes four a step (the body's three Euler
@@ -78,6 +78,62 @@ static inline void vd_sincos(double x, double *sinx, double *cosx)
         *cosx = s;
         break;
     }
+}
+
+static inline double vd_sin(double x)
+{
+    double s, c;
+    vd_sincos(x, &s, &c);
+    return s;
+}
+
+static inline double vd_cos(double x)
+{
+    double s, c;
+    vd_sincos(x, &s, &c);
+    return c;
+}
+
+/* atan2(y, x), same standard: |y|/|x| (or its inverse) in [0, 1] is split
+ * at the nearest c = k/8 (c = 0 below 3/32), atan t = atan c +
+ * atan((t - c)/(1 + t c)) with atan c in two parts (hi + lo, from a 60-digit
+ * evaluation) and the Taylor series of the rest (|u| <= 3/32) to u^15: the
+ * first omitted term is below u^17/17 < 2e-18 u; then the quadrant (pi/2 - r, pi - r never
+ * cancel, r <= pi/4 resp. pi/2). About one ulp against libm
+ * (tests/unit/test_vmath.c). Zeros, infinities and NaN go to libm. */
+static inline double vd_atan2(double y, double x)
+{
+    static const double at_hi[9] = {
+        0x0.0p+0,           0x1.fd5ba9aac2f6ep-4, 0x1.f5b75f92c80ddp-3,
+        0x1.6f61941e4def1p-2, 0x1.dac670561bb4fp-2, 0x1.1e00babdefeb4p-1,
+        0x1.4978fa3269ee1p-1, 0x1.700a7c5784634p-1, 0x1.921fb54442d18p-1};
+    static const double at_lo[9] = {
+        0x0.0p+0,             -0x1.cd37686760c17p-59, 0x1.8ab6e3cf7afbdp-57,
+        -0x1.c63aae6f6e918p-56, 0x1.a2b7f222f65e2p-56, -0x1.928df287a668fp-58,
+        0x1.2419a87f2a458p-56,  -0x1.8c34d25aadef6p-56, 0x1.1a62633145c07p-55};
+    double ax = fabs(x), ay = fabs(y);
+    if (!(ax < INFINITY && ay < INFINITY) || (ax == 0.0 && ay == 0.0))
+        return atan2(y, x);
+    int swap = ay > ax;
+    double t = swap ? ax / ay : ay / ax; /* [0, 1] */
+    int k = (int)(t * 8.0 + 0.5);
+    if (k == 1 && t < 0.09375)
+        k = 0; /* atan(1/8) + atan(u < 0) would lose a bit to cancellation */
+    double c = 0.125 * k;
+    double u = (t - c) / (1.0 + t * c);
+    double z = u * u;
+    double p = u + u * z *
+                       (-1.0 / 3.0 +
+                        z * (1.0 / 5.0 +
+                             z * (-1.0 / 7.0 +
+                                  z * (1.0 / 9.0 +
+                                       z * (-1.0 / 11.0 + z * (1.0 / 13.0 + z * (-1.0 / 15.0)))))));
+    double r = at_hi[k] + (at_lo[k] + p);
+    if (swap)
+        r = (0x1.921fb54442d18p+0 - r) + 0x1.1a62633145c07p-54; /* pi/2 - r */
+    if (x < 0.0)
+        r = (0x1.921fb54442d18p+1 - r) + 0x1.1a62633145c07p-53; /* pi - r */
+    return signbit(y) ? -r : r;
 }
 
 #endif

@@ -104,7 +104,9 @@ static void driver_law(const vd_driver_params *dp, const vd_road *road, const vd
      * give now; the front must supply the rest */
     double fyr = o->w[VD_RL].fy + o->w[VD_RR].fy;
     double delta0 = st->rack_angle;
-    double fyf = (mass * ay - fyr) / cos(delta0);
+    double sd0, cd0;
+    vd_sincos(delta0, &sd0, &cd0);
+    double fyf = (mass * ay - fyr) / cd0;
     /* The yaw motion is the zero dynamics of CG position control: for a car
      * it is a lightly damped mode (zeta ~ L C_r b / (2 sqrt(L C_r I) u),
      * 0.35 at 80 km/h) that limit handling and the column lag make worse.
@@ -125,8 +127,8 @@ static void driver_law(const vd_driver_params *dp, const vd_road *road, const vd
      * moments cause (the driver holds against it) */
     double uu = fabs(u) > 1.0 ? u : (u >= 0 ? 1.0 : -1.0);
     double a_f = m->g.r_wheel[0][0];
-    double beta_f = atan2(v + a_f * rr, uu);
-    double delta = beta_f + atan(sy);
+    double beta_f = vd_atan2(v + a_f * rr, uu);
+    double delta = beta_f + vd_atan2(sy, 1.0);
     double kp = 0.0;
     for (int i = 0; i < 2; i++)
         kp += o->w[i].mz - p->steering.caster_trail * o->w[i].fy;
@@ -138,7 +140,7 @@ static void driver_law(const vd_driver_params *dp, const vd_road *road, const vd
         const vd_aero_params *ae = &p->aero;
         double fres = 0.5 * ae->air_density * ae->drag_coefficient * ae->frontal_area * u * fabs(u) +
                       p->tire[0].rolling_resistance * mass * G_ACC;
-        double fx = mass * ax + fres + fyf * sin(delta0);
+        double fx = mass * ax + fres + fyf * sd0;
         if (fx >= 0.0) {
             thr = throttle_for(m, fx);
             brk = 0.0;

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "course.h"
+#include "vdtest/vmath.h"
 
 #define PI 3.14159265358979323846
 
@@ -191,7 +192,8 @@ void vd_course_offset(const vd_course *c, double s, double *r, double *dr, doubl
                     hi = mid;
             }
             double L = ps[hi] - ps[lo], D = pr[hi] - pr[lo], k = PI / L;
-            double ph = k * (s - ps[lo]), cs = cos(ph), sn = sin(ph);
+            double ph = k * (s - ps[lo]), cs, sn;
+            vd_sincos(ph, &sn, &cs);
             *r = pr[lo] + 0.5 * D * (1.0 - cs);
             *dr = 0.5 * D * k * sn;
             *ddr = 0.5 * D * k * k * cs;

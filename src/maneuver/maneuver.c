@@ -819,6 +819,26 @@ double vd_man_sis_angle(const vd_man_state *ms)
     return fabs(ms->sis_found);
 }
 
+/* "kind,x,y,s,r,hit" rows at 0.1 mm */
+static size_t course_row(char *p, const char *kind, double x, double y, double s, double r,
+                         int hit)
+{
+    char *q = p;
+    size_t k = strlen(kind);
+    memcpy(q, kind, k);
+    q += k;
+    const double v[4] = {x, y, s, r};
+    for (int i = 0; i < 4; i++) {
+        *q++ = ',';
+        q += vd_fmt_fixed(q, v[i], 4);
+    }
+    *q++ = ',';
+    if (hit >= 0)
+        *q++ = hit ? '1' : '0';
+    *q++ = '\n';
+    return (size_t)(q - p);
+}
+
 vd_status vd_man_write_course(const vd_man_state *ms, const vd_road *road, const char *path,
                               vd_error *err)
 {
@@ -832,19 +852,22 @@ vd_status vd_man_write_course(const vd_man_state *ms, const vd_road *road, const
     long n_sp = has_path && s1 > s0 ? (long)((s1 - s0) / 0.5) + 1 : 0;
     if (n_sp > 20000)
         n_sp = 20000;
-    size_t cap = 64 + (size_t)(c->n_cones + n_sp) * 128, len = 0;
+    /* a row: kind (8) + 4 fields of at most 32 + separators + hit */
+    size_t cap = 64 + (size_t)(c->n_cones + n_sp) * 160, len = 0;
     char *buf = malloc(cap);
     if (!buf)
         return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
-    len += (size_t)snprintf(buf + len, cap - len, "kind,x,y,s,r,hit\n");
+    static const char head[] = "kind,x,y,s,r,hit\n";
+    memcpy(buf, head, sizeof head - 1);
+    len = sizeof head - 1;
     for (int i = 0; i < c->n_cones; i++)
-        len += (size_t)snprintf(buf + len, cap - len, "cone,%.4f,%.4f,%.4f,%.4f,%d\n", c->cx[i],
-                                c->cy[i], c->cones[i].s, c->cones[i].r, ms->cone_hit[i] ? 1 : 0);
+        len += course_row(buf + len, "cone", c->cx[i], c->cy[i], c->cones[i].s, c->cones[i].r,
+                          ms->cone_hit[i] ? 1 : 0);
     for (long k = 0; k < n_sp; k++) {
         double s = s0 + 0.5 * (double)k, r, dr, ddr, x, y, h, kap;
         vd_course_offset(c, s, &r, &dr, &ddr);
         vd_road_point(road, s, r, &x, &y, &h, &kap);
-        len += (size_t)snprintf(buf + len, cap - len, "setpoint,%.4f,%.4f,%.4f,%.4f,\n", x, y, s, r);
+        len += course_row(buf + len, "setpoint", x, y, s, r, -1);
     }
     vd_status st = vd_write_file_atomic(path, buf, len, err);
     free(buf);

@@ -40,6 +40,7 @@
 #include <string.h>
 
 #include "vdtest/road.h"
+#include "vdtest/vmath.h"
 
 #define PI 3.14159265358979323846
 #define K_LINE 0
@@ -124,7 +125,7 @@ static void clo_int(double a, double b, double d, double tol, double *fr, double
     double h = d / (double)q, Fr = 0.0, Fi = 0.0;
     for (long j = 0; j < q; j++) {
         double t = (double)j * h, ph = t * (a + b * t);
-        double c = cos(ph), s = sin(ph), f1, f2, e1, e2;
+        double c = vd_cos(ph), s = vd_sin(ph), f1, f2, e1, e2;
         series(a + 2.0 * b * t, b, h, TOL_FINE, &f1, &f2, &e1, &e2);
         Fr += c * f1 - s * f2;
         Fi += s * f1 + c * f2;
@@ -132,8 +133,8 @@ static void clo_int(double a, double b, double d, double tol, double *fr, double
     double ph = d * (a + b * d);
     *fr = Fr;
     *fi = Fi;
-    *er = cos(ph);
-    *ei = sin(ph);
+    *er = vd_cos(ph);
+    *ei = vd_sin(ph);
 }
 
 /* ---- evaluation along a segment -------------------------------------------------- */
@@ -175,7 +176,7 @@ static void seg_eval(const vd_road *r, int i, double u, double *x, double *y, do
         *k = 0.0;
         return;
     case K_ARC: {
-        double hm = 0.5 * g->k0 * u, sh = sin(hm), chh = cos(hm);
+        double hm = 0.5 * g->k0 * u, sh = vd_sin(hm), chh = vd_cos(hm);
         double chord = hm != 0.0 ? sh / (0.5 * g->k0) : u;
         double mc = g->c * chh - g->sn * sh, ms = g->sn * chh + g->c * sh; /* h0 + hm */
         double c2 = chh * chh - sh * sh, s2 = 2.0 * sh * chh;               /* 2 hm */
@@ -304,7 +305,7 @@ static int arc_local(const vd_road *r, int i, double px, double py, foot *f)
     double k = g->k0, ak = fabs(k);
     double vx = px - g->cx, vy = py - g->cy;
     double ax = r->x0[i] - g->cx, ay = r->y0[i] - g->cy;
-    double phi = atan2(ax * vy - ay * vx, ax * vx + ay * vy);
+    double phi = vd_atan2(ax * vy - ay * vx, ax * vx + ay * vy);
     double u = phi / k, per = 2.0 * PI / ak;
     if (u < 0.0)
         u += per;
@@ -610,7 +611,7 @@ static void init_clearance(piece *pc, int np)
         double best = 0.0, th = pc[p].tau, km = pc[p].kmax;
         int a = p, b = p;
         for (int w = 0; w < MAXW && th < 0.5 * PI; w++) {
-            double adj = km > 0.0 ? cos(th) / km : BIG;
+            double adj = km > 0.0 ? vd_cos(th) / km : BIG;
             double out = BIG;
             if (a > 0)
                 out = pre[a - 1];
@@ -752,8 +753,8 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
     for (int i = 0; i < n; i++) {
         vd_road_seg *g = &r->seg[i];
         double L = g->len, h = r->h0[i];
-        g->c = cos(h);
-        g->sn = sin(h);
+        g->c = vd_cos(h);
+        g->sn = vd_sin(h);
         r->s0[i + 1] = r->s0[i] + L;
         r->h0[i + 1] = h + L * (g->k0 + 0.5 * g->dk * L);
         double xs = r->x0[i], ys = r->y0[i], xe, ye;
@@ -780,8 +781,8 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
                 double u = knot_u(g, j);
                 vd_road_knot *k = &r->knot[nk + j];
                 k->h = j == m ? r->h0[i + 1] : h + u * (g->k0 + 0.5 * g->dk * u);
-                k->c = j == 0 ? g->c : cos(k->h);
-                k->sn = j == 0 ? g->sn : sin(k->h);
+                k->c = j == 0 ? g->c : vd_cos(k->h);
+                k->sn = j == 0 ? g->sn : vd_sin(k->h);
                 if (j == 0) {
                     k->x = xs;
                     k->y = ys;
@@ -828,8 +829,8 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
         r->y0[i + 1] = ye;
     }
     r->nknots = nk;
-    r->seg[n].c = cos(r->h0[n]);
-    r->seg[n].sn = sin(r->h0[n]);
+    r->seg[n].c = vd_cos(r->h0[n]);
+    r->seg[n].sn = vd_sin(r->h0[n]);
     if (n == 0) {
         r->clear_before = r->clear_after = BIG;
         return;
@@ -888,8 +889,8 @@ void vd_road_project(const vd_road *r, double x, double y, int *hint, double *s,
 static void bump_w(double d, double e, double *w, double *dw)
 {
     double a = 2.0 * PI * d / e;
-    *w = 0.5 * (1.0 + cos(a));
-    *dw = -PI / e * sin(a);
+    *w = 0.5 * (1.0 + vd_cos(a));
+    *dw = -PI / e * vd_sin(a);
 }
 
 void vd_road_query(const vd_road *r, double x, double y, int *hint, double *h, double n[3],

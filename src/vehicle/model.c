@@ -256,7 +256,8 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
     g->drive_share[VD_RL] = g->drive_share[VD_RR] = 0.5 * (1.0 - fs);
 
     vd_vehicle_state *s = &m->s;
-    double cy = cos(yaw0), sy = sin(yaw0);
+    double cy, sy;
+    vd_sincos(yaw0, &sy, &cy);
     s->pos[0] = x0 + cy * xs;
     s->pos[1] = y0 + sy * xs;
     s->pos[2] = g->hs; /* flat start: road height at the start is taken as 0 */
@@ -694,7 +695,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
 
     /* ---- outputs and guards -------------------------------------------------------------- */
     out->speed = sqrt(s->vel[0] * s->vel[0] + s->vel[1] * s->vel[1]);
-    out->sideslip = out->speed > 0.5 ? atan2(s->vel[1], s->vel[0]) : 0.0;
+    out->sideslip = out->speed > 0.5 ? vd_atan2(s->vel[1], s->vel[0]) : 0.0;
     out->total_fz = fz[0] + fz[1] + fz[2] + fz[3];
 
     /* One sum catches any NaN/Inf (they propagate); only then look for
@@ -792,10 +793,10 @@ double vd_model_energy(const vd_model *m)
 double vd_wheel_alpha(const vd_wheel_out *w)
 {
     double vx = fabs(w->vx) > 0.1 ? fabs(w->vx) : 0.1;
-    return atan2(w->vy, vx);
+    return vd_atan2(w->vy, vx);
 }
 
 double vd_wheel_steer(const vd_wheel_out *w)
 {
-    return atan(w->steer_tan);
+    return vd_atan2(w->steer_tan, 1.0);
 }

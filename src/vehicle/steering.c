@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "internal.h"
+#include "vdtest/vmath.h"
 
 double vd_steering_step(const vd_vehicle_params *p, vd_vehicle_state *s, double stw_angle,
                         double kingpin_moment, double h, double *tan_left, double *tan_right)
@@ -26,7 +27,9 @@ double vd_steering_step(const vd_vehicle_params *p, vd_vehicle_state *s, double 
     }
     /* Ackermann, in tangents: tan d_l = T / (1 - k T), tan d_r = T / (1 + k T),
      * k = ackermann * track / (2 wheelbase), T = tan of the mean angle */
-    double T = tan(d), k = st->ackermann * p->track_front / (2.0 * p->wheelbase);
+    double sd, cd;
+    vd_sincos(d, &sd, &cd);
+    double T = sd / cd, k = st->ackermann * p->track_front / (2.0 * p->wheelbase);
     *tan_left = T / (1.0 - k * T);
     *tan_right = T / (1.0 + k * T);
     return d;

@@ -104,3 +104,43 @@ TEST(vmath_sincos_special_points)
     vd_test_report("max |sin^2 + cos^2 - 1| over |x| <= 100: %.2g", worst);
     CHECK(worst <= 4.0 * DBL_EPSILON);
 }
+
+/* vd_atan2 against libm's atan2 (< 1 ulp in glibc): 2 ulp of the result,
+ * over ratios from 1e-6 to 1e6 in all four quadrants, the octant and
+ * sub-interval boundaries (y/x = k/8 and 1) and the signed zeros. */
+TEST(vmath_atan2_vs_libm)
+{
+    uint64_t seed = 0x9e3779b97f4a7c15ULL;
+    double worst = 0.0, wy = 0.0, wx = 0.0;
+    for (int i = 0; i < 400000; i++) {
+        double a = (double)(vm_rng(&seed) >> 11) / 9007199254740992.0;
+        double b = (double)(vm_rng(&seed) >> 11) / 9007199254740992.0;
+        double mag = pow(10.0, 12.0 * a - 6.0); /* |y/x| from 1e-6 to 1e6 */
+        double ang = 2.0 * 3.141592653589793 * b;
+        double x = cos(ang), y = mag * sin(ang);
+        if (i % 7 == 0) { /* exactly on the sub-interval splits */
+            int k = (int)(vm_rng(&seed) % 9);
+            x = (i & 8) ? -8.0 : 8.0;
+            y = (i & 16) ? -k : k;
+        }
+        double r = atan2(y, x), v = vd_atan2(y, x);
+        double u = fabs(v - r) / (DBL_EPSILON * fmax(fabs(r), 0x1p-1022));
+        if (u > worst) {
+            worst = u;
+            wy = y;
+            wx = x;
+        }
+    }
+    vd_test_report("worst %.2f ulp (at y = %.17g, x = %.17g)", worst, wy, wx);
+    CHECK(worst <= 2.0);
+    /* signed zeros and the axes, as C's atan2 defines them */
+    CHECK(vd_atan2(0.0, 1.0) == 0.0 && !signbit(vd_atan2(0.0, 1.0)));
+    CHECK(vd_atan2(-0.0, 1.0) == 0.0 && signbit(vd_atan2(-0.0, 1.0)));
+    CHECK(vd_atan2(0.0, -1.0) == atan2(0.0, -1.0));
+    CHECK(vd_atan2(-0.0, -1.0) == atan2(-0.0, -1.0));
+    CHECK(vd_atan2(1.0, 0.0) == atan2(1.0, 0.0));
+    CHECK(vd_atan2(-1.0, 0.0) == atan2(-1.0, 0.0));
+    CHECK(vd_atan2(0.0, 0.0) == atan2(0.0, 0.0));
+    CHECK(isnan(vd_atan2(NAN, 1.0)));
+    CHECK(vd_atan2(1.0, INFINITY) == 0.0);
+}
