@@ -104,6 +104,11 @@ typedef struct vd_model_geom {
     vd_tire_coef tc[2];           /* tire load laws per axle */
     vd_curve conv_cap;            /* converter pump capacity 1/K^2 vs speed ratio */
     double cg_offset[3];          /* total CG - sprung CG at rest, body axes [m] */
+    /* reciprocals and products the step would otherwise divide for */
+    double inv_mass;              /* 1 / total mass [1/kg] */
+    double arb_k[2];              /* anti-roll bar rate / track^2 per axle [N/m] */
+    double fmax_per_mu[2];        /* 1.2 max(fxm_1, fym_1) / mu_nom per axle [-] */
+    double inv_ratio;             /* 1 / steering ratio [-] */
 } vd_model_geom;
 
 /* Factorised reduced mass matrix, refreshed when a carrier has moved by
@@ -118,6 +123,8 @@ typedef struct vd_mass_cache {
     double b[VD_NWHEEL][6]; /* carrier coupling columns */
     double d[VD_NWHEEL];    /* carrier diagonal m_i |e_i|^2 */
     double bd[VD_NWHEEL][6]; /* b / d */
+    double inv_d[VD_NWHEEL]; /* 1 / d */
+    double inv_l[6];         /* 1 / L[i][i] (the solves multiply) */
 } vd_mass_cache;
 
 typedef struct vd_model {

@@ -130,19 +130,19 @@ static int chol6_factor(double A[6][6])
     return 0;
 }
 
-static void chol6_solve_factored(double L[6][6], double b[6])
+static void chol6_solve_factored(double L[6][6], const double inv_l[6], double b[6])
 {
     for (int i = 0; i < 6; i++) {
         double s = b[i];
         for (int k = 0; k < i; k++)
             s -= L[i][k] * b[k];
-        b[i] = s / L[i][i];
+        b[i] = s * inv_l[i];
     }
     for (int i = 5; i >= 0; i--) {
         double s = b[i];
         for (int k = i + 1; k < 6; k++)
             s -= L[k][i] * b[k];
-        b[i] = s / L[i][i];
+        b[i] = s * inv_l[i];
     }
 }
 
@@ -185,6 +185,7 @@ static int mass_factor(vd_model *m)
             mc->b[i][3 + k] = mi * re[k];
         }
         mc->d[i] = mi * dot(e, e);
+        mc->inv_d[i] = 1.0 / mc->d[i];
         for (int a = 0; a < 6; a++)
             mc->bd[i][a] = mc->b[i][a] / mc->d[i];
         for (int a = 0; a < 6; a++)
@@ -192,6 +193,8 @@ static int mass_factor(vd_model *m)
                 M6[a][b] -= mc->bd[i][a] * mc->b[i][b];
     }
     mc->valid = chol6_factor(M6) == 0;
+    for (int k = 0; k < 6; k++)
+        mc->inv_l[k] = 1.0 / M6[k][k];
     return mc->valid ? 0 : -1;
 }
 
@@ -246,6 +249,14 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
     g->cg_offset[0] = -xs;
     g->cg_offset[1] = 0.0;
     g->cg_offset[2] = p->cg_height - g->hs;
+    g->inv_mass = 1.0 / p->mass;
+    g->inv_ratio = 1.0 / p->steering.ratio;
+    for (int a = 0; a < 2; a++) {
+        double t = a ? p->track_rear : p->track_front;
+        const vd_tire_params *tp = &p->tire[a];
+        g->arb_k[a] = p->suspension[a].anti_roll_bar / (t * t);
+        g->fmax_per_mu[a] = 1.2 * (tp->fxm_1 > tp->fym_1 ? tp->fxm_1 : tp->fym_1) / tp->mu_nom;
+    }
     double fs = 0.0;
     switch (p->powertrain.layout) {
     case VD_FWD: fs = 1.0; break;
@@ -368,7 +379,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         kp_moment += out->w[i].mz - p->steering.caster_trail * out->w[i].fy;
     double steer[VD_NWHEEL] = {0, 0, 0, 0};
     vd_steering_step(p, s, in->stw_angle, kp_moment, h, &steer[VD_FL], &steer[VD_FR]);
-    out->stw_torque = -kp_moment / p->steering.ratio;
+    out->stw_torque = -kp_moment * g->inv_ratio;
 
     /* ---- kinematics -------------------------------------------------------- */
     double R[3][3], trig[4];
@@ -413,7 +424,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         }
         fz[i] = f;
         rs[i] = t->radius - (defl > 0.0 ? defl : 0.0);
-        rd[i] = (2.0 * t->radius + rs[i]) / 3.0;
+        rd[i] = (2.0 * t->radius + rs[i]) * (1.0 / 3.0);
         /* contact point (carrier-fixed) and its velocity */
         double dcb[3], wdc[3], vc[3];
         for (int k = 0; k < 3; k++) {
@@ -497,26 +508,29 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
             continue;
         }
         double vstar = rd[i] * fabs(w->omega) + t->v_n;
-        double sx = -(vxc[i] - rd[i] * w->omega) / vstar;
-        double sy = -vyc[i] / vstar;
+        double ivs = 1.0 / vstar; /* reciprocals: a division costs several multiplications */
+        double sx = -(vxc[i] - rd[i] * w->omega) * ivs;
+        double sy = -vyc[i] * ivs;
         vd_tire_force tf;
         vd_tire_steady_c(&g->tc[axle_of(i)], fz[i], mu[i], sx, sy, &tf);
         /* longitudinal deflection + spin: 2x2 implicit system */
         double Dx = vstar * tf.shx * t->dx + tf.f;
-        double A = -vstar * tf.shx * t->cx / Dx, B = -tf.f / Dx;
+        double iDx = 1.0 / Dx;
+        double A = -vstar * tf.shx * t->cx * iDx, B = -tf.f * iDx;
         double a11 = 1.0 - h * A, a12 = h * B * rd[i];
         double a21 = h * rd[i] * (t->cx + t->dx * A);
         double a22 = iw - h * kd - h * rd[i] * rd[i] * t->dx * B;
         double wspeed = rd[i] * fabs(w->omega);
-        double fade = (wspeed - 0.1) / 0.4;
+        double fade = (wspeed - 0.1) * 2.5; /* 0 below 0.1 m/s, 1 above 0.5 m/s */
         fade = fade < 0.0 ? 0.0 : (fade > 1.0 ? 1.0 : fade);
         double troll = -t->rolling_resistance * fz[i] * rs[i] * fade * (w->omega > 0 ? 1.0 : -1.0);
         double b1 = w->xe + h * B * vxc[i];
         double b2 = iw * w->omega - h * kd * w->omega + h * (tdrive + troll) -
                     h * rd[i] * t->dx * B * vxc[i];
         double det = a11 * a22 - a12 * a21;
-        double om = (a11 * b2 - a21 * b1) / det;
-        double lim = h * tb * a11 / det; /* spin change the full brake torque makes */
+        double idet = 1.0 / det;
+        double om = (a11 * b2 - a21 * b1) * idet;
+        double lim = h * tb * a11 * idet; /* spin change the full brake torque makes */
         if (fabs(om) <= lim) {
             wo->locked = tb > 0.0;
             wo->brake_torque = fabs(om) * det / (h * a11);
@@ -533,17 +547,19 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         fxd[i] = t->cx * xe + t->dx * xed;
         /* lateral deflection, implicit scalar */
         double Dy = vstar * tf.shy * t->dy + tf.f;
-        double Ay = -vstar * tf.shy * t->cy / Dy, By = -tf.f / Dy;
+        double iDy = 1.0 / Dy;
+        double Ay = -vstar * tf.shy * t->cy * iDy, By = -tf.f * iDy;
         double ye = (w->ye + h * By * vyc[i]) / (1.0 - h * Ay);
         double yed = Ay * ye + By * vyc[i];
         w->ye = ye;
         fyd[i] = t->cy * ye + t->dy * yed;
         /* the dynamic forces can never exceed what friction allows */
-        double fmax = 1.2 * fz[i] * (t->fxm_1 > t->fym_1 ? t->fxm_1 : t->fym_1) * mu[i] / t->mu_nom;
+        double fmax = g->fmax_per_mu[axle_of(i)] * fz[i] * mu[i];
         double fh = sqrt(fxd[i] * fxd[i] + fyd[i] * fyd[i]);
         if (fh > fmax) {
-            fxd[i] *= fmax / fh;
-            fyd[i] *= fmax / fh;
+            double sc = fmax / fh;
+            fxd[i] *= sc;
+            fyd[i] *= sc;
         }
         wo->fx = fxd[i];
         wo->fy = fyd[i];
@@ -584,8 +600,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
     }
     for (int a = 0; a < 2; a++) {
         int l = 2 * a, r = 2 * a + 1;
-        double t = a ? p->track_rear : p->track_front;
-        double f = p->suspension[a].anti_roll_bar / (t * t) * (s->w[l].zeta - s->w[r].zeta);
+        double f = g->arb_k[a] * (s->w[l].zeta - s->w[r].zeta);
         Qz[l] -= f;
         Qz[r] += f;
     }
@@ -648,13 +663,13 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
             q -= mc->bd[i][a] * Qz[i];
         acc[a] = q;
     }
-    chol6_solve_factored(mc->L, acc);
+    chol6_solve_factored(mc->L, mc->inv_l, acc);
     double zdd[VD_NWHEEL];
     for (int i = 0; i < VD_NWHEEL; i++) {
         double sacc = 0.0;
         for (int a = 0; a < 6; a++)
             sacc += mc->b[i][a] * acc[a];
-        zdd[i] = (Qz[i] - sacc) / mc->d[i];
+        zdd[i] = (Qz[i] - sacc) * mc->inv_d[i];
     }
 
     /* total-vehicle CG acceleration (Newton for the whole system), body axes */
@@ -667,7 +682,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         fa[0] -= qd * ae->drag_coefficient * V[0] * fabs(V[0]);
         fa[2] += qd * (ae->lift_front + ae->lift_rear) * V[0] * V[0];
         for (int k = 0; k < 3; k++)
-            out->acc_body[k] = fa[k] / p->mass;
+            out->acc_body[k] = fa[k] * g->inv_mass;
     }
 
     /* ---- integrate: velocities, then positions (symplectic Euler) ------------------- */
@@ -680,7 +695,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
         s->w[i].zeta += h * s->w[i].zeta_dot;
     }
     {
-        double sf = trig[0], cf = trig[1], ct = trig[3], tt = trig[2] / trig[3];
+        double sf = trig[0], cf = trig[1], ict = 1.0 / trig[3], tt = trig[2] * ict;
         double pq = s->rate[0], q = s->rate[1], r = s->rate[2];
         double vw[3];
         mulv(R, s->vel, vw);
@@ -688,7 +703,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
             s->pos[k] += h * vw[k];
         s->ang[0] += h * (pq + (q * sf + r * cf) * tt);
         s->ang[1] += h * (q * cf - r * sf);
-        s->ang[2] += h * (q * sf + r * cf) / ct;
+        s->ang[2] += h * (q * sf + r * cf) * ict;
     }
     vd_powertrain_advance(&p->powertrain, g, s, &dr, in->throttle, h);
     s->t += h;

@@ -4,16 +4,18 @@
 
 #include "internal.h"
 
-/* Characteristic curve F(s) and the global slope F/s. */
+/* Characteristic curve F(s) and the global slope F/s. Divisions are
+ * shared through reciprocals: a division costs several multiplications,
+ * and this runs four times a step. */
 static double tmeasy_curve(double s, double df0, double sm, double fm, double ss, double fs,
                            double *slope)
 {
     double F;
     if (s <= sm) {
-        double sig = s / sm;
+        double ism = 1.0 / sm, sig = s * ism;
         double den = 1.0 + sig * (sig + df0 * sm / fm - 2.0);
         *slope = df0 / den;
-        return df0 * s / den;
+        return *slope * s;
     }
     if (s <= ss) {
         double sig = (s - sm) / (ss - sm);
@@ -32,14 +34,17 @@ static void combined(const double cx[5], const double cy[5], double nl0, double 
 {
     /* normalising factors (Rill eq. for combined slip) */
     double ax = cx[2] / cx[0], ay = cy[2] / cy[0];
-    double shx = cx[1] / (cx[1] + cy[1]) + ax / (ax + ay);
-    double shy = cy[1] / (cx[1] + cy[1]) + ay / (ax + ay);
-    double sxn = sx / shx, syn = sy / shy;
+    double i1 = 1.0 / (cx[1] + cy[1]), i2 = 1.0 / (ax + ay);
+    double shx = cx[1] * i1 + ax * i2;
+    double shy = cy[1] * i1 + ay * i2;
+    double ishx = 1.0 / shx, ishy = 1.0 / shy;
+    double sxn = sx * ishx, syn = sy * ishy;
     double s = sqrt(sxn * sxn + syn * syn);
     double cphi, sphi;
     if (s > 1e-12) {
-        cphi = sxn / s;
-        sphi = syn / s;
+        double is = 1.0 / s;
+        cphi = sxn * is;
+        sphi = syn * is;
     } else {
         /* direction undefined at zero slip: take the mean of both slopes */
         cphi = sphi = 0.70710678118654752;
@@ -52,11 +57,12 @@ static void combined(const double cx[5], const double cy[5], double nl0, double 
     a = cx[4] * cphi;
     b = cy[4] * sphi;
     double fs = sqrt(a * a + b * b);
-    a = cx[1] * cphi / shx;
-    b = cy[1] * sphi / shy;
+    double cxn = cphi * ishx, cyn = sphi * ishy;
+    a = cx[1] * cxn;
+    b = cy[1] * cyn;
     double sm = sqrt(a * a + b * b);
-    a = cx[3] * cphi / shx;
-    b = cy[3] * sphi / shy;
+    a = cx[3] * cxn;
+    b = cy[3] * cyn;
     double ss = sqrt(a * a + b * b);
     double slope;
     double F = tmeasy_curve(s, df0, sm, fm, ss, fs, &slope);
