@@ -54,16 +54,20 @@ static void combined(const double cx[5], const double cy[5], double nl0, double 
     a = cx[2] * cphi;
     b = cy[2] * sphi;
     double fm = sqrt(a * a + b * b);
-    a = cx[4] * cphi;
-    b = cy[4] * sphi;
-    double fs = sqrt(a * a + b * b);
     double cxn = cphi * ishx, cyn = sphi * ishy;
     a = cx[1] * cxn;
     b = cy[1] * cyn;
     double sm = sqrt(a * a + b * b);
-    a = cx[3] * cxn;
-    b = cy[3] * cyn;
-    double ss = sqrt(a * a + b * b);
+    /* the sliding part's parameters only where the slip is past the peak */
+    double fs = fm, ss = sm;
+    if (s > sm) {
+        a = cx[4] * cphi;
+        b = cy[4] * sphi;
+        fs = sqrt(a * a + b * b);
+        a = cx[3] * cxn;
+        b = cy[3] * cyn;
+        ss = sqrt(a * a + b * b);
+    }
     double slope;
     double F = tmeasy_curve(s, df0, sm, fm, ss, fs, &slope);
     out->f = slope;
