@@ -60,6 +60,12 @@ void vd_json_int(vd_json *j, const char *key, long long value);
 void vd_json_bool(vd_json *j, const char *key, int value);
 void vd_json_null(vd_json *j, const char *key);
 
+/* The valid UTF-8 sequence at s (at most avail bytes): its length 1..4 and
+ * code point, or 0 when it is not one (overlong, surrogate, above
+ * U+10FFFF, a stray continuation byte, truncated). For NUL-terminated text
+ * any avail >= 4 is safe: a NUL is never a continuation byte. */
+int vd_utf8_decode(const unsigned char *s, size_t avail, unsigned *cp);
+
 /* Write data to path atomically (tmp + fsync + rename). */
 vd_status vd_write_file_atomic(const char *path, const void *data, size_t n, vd_error *err);
 

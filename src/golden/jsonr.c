@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "vdtest/io.h"
 
 #define JSON_MAX_DEPTH 64
 #define JSON_MAX_FILE ((size_t)16 << 20)
@@ -148,38 +149,6 @@ static void put_utf8(gbuf *b, unsigned cp)
     gbuf_put(b, u, n);
 }
 
-/* Length of the valid UTF-8 sequence at s (before end), 0 if invalid. */
-static int utf8_seq(const unsigned char *s, const unsigned char *end)
-{
-    unsigned c = s[0];
-    int n;
-    unsigned min;
-    if (c < 0x80)
-        return 1;
-    if (c >= 0xc2 && c <= 0xdf) {
-        n = 2;
-        min = 0x80;
-    } else if (c >= 0xe0 && c <= 0xef) {
-        n = 3;
-        min = 0x800;
-    } else if (c >= 0xf0 && c <= 0xf4) {
-        n = 4;
-        min = 0x10000;
-    } else {
-        return 0;
-    }
-    if (end - s < n)
-        return 0;
-    unsigned cp = c & (0x7fu >> n);
-    for (int i = 1; i < n; i++) {
-        if ((s[i] & 0xc0) != 0x80)
-            return 0;
-        cp = cp << 6 | (s[i] & 0x3fu);
-    }
-    if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff))
-        return 0;
-    return n;
-}
 
 /* A string at j->p (the opening quote); the decoded text into out. */
 static int parse_string(jp *j, char **out, size_t *outlen)
@@ -213,7 +182,8 @@ static int parse_string(jp *j, char **out, size_t *outlen)
             return -1;
         }
         if (c >= 0x80) {
-            int n = utf8_seq((const unsigned char *)j->p, (const unsigned char *)j->end);
+            unsigned cp;
+            int n = vd_utf8_decode((const unsigned char *)j->p, (size_t)(j->end - j->p), &cp);
             if (n == 0) {
                 jerr(j, j->p, "%s", "invalid UTF-8 in a string");
                 gbuf_free(&b);

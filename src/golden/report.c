@@ -8,11 +8,20 @@
 #include <string.h>
 
 #include "internal.h"
+#include "vdtest/io.h"
 
 /* Detail lines for people: at most this many signals (machines get all). */
 #define HUMAN_MAX_SIGNALS 10
 
 /* ---- people ------------------------------------------------------------------ */
+/* A UTF-8 sequence that is also an XML character (not U+FFFE, U+FFFF). */
+static int xml_utf8_len(const unsigned char *s)
+{
+    unsigned cp;
+    int n = vd_utf8_decode(s, 4, &cp);
+    return n && cp != 0xfffe && cp != 0xffff ? n : 0;
+}
+
 static void put_headline(gbuf *b, const vd_compare *c)
 {
     for (int i = 0; i < c->n_reasons; i++)
@@ -192,38 +201,6 @@ void vd_report_human(FILE *f, const vd_compare *c, int details)
 }
 
 /* ---- JUnit XML ----------------------------------------------------------------- */
-/* Length of the valid UTF-8 sequence at s, 0 if invalid. */
-static int utf8_len(const unsigned char *s, int xml)
-{
-    unsigned c = s[0];
-    int n;
-    unsigned min;
-    if (c < 0x80)
-        return 1;
-    if (c >= 0xc2 && c <= 0xdf) {
-        n = 2;
-        min = 0x80;
-    } else if (c >= 0xe0 && c <= 0xef) {
-        n = 3;
-        min = 0x800;
-    } else if (c >= 0xf0 && c <= 0xf4) {
-        n = 4;
-        min = 0x10000;
-    } else {
-        return 0;
-    }
-    unsigned cp = c & (0x7fu >> n);
-    for (int i = 1; i < n; i++) {
-        if ((s[i] & 0xc0) != 0x80)
-            return 0;
-        cp = cp << 6 | (s[i] & 0x3fu);
-    }
-    if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff))
-        return 0;
-    if (xml && (cp == 0xfffe || cp == 0xffff)) /* not XML characters */
-        return 0;
-    return n;
-}
 
 /* XML 1.0 text or attribute value: the five entities; tab, newline and CR
  * as character references in attributes (kept by parsers); other control
@@ -277,7 +254,7 @@ static void xml_escape(gbuf *b, const char *str, int attr)
             s++;
             continue;
         }
-        int n = utf8_len(s, 1);
+        int n = xml_utf8_len(s);
         if (n > 0) {
             gbuf_put(b, (const char *)s, (size_t)n);
             s += n;
@@ -368,7 +345,8 @@ static void js_str(gbuf *b, const char *str)
             gbuf_put(b, e, 6);
             s++;
         } else {
-            int n = utf8_len(s, 0);
+            unsigned cp;
+            int n = vd_utf8_decode(s, 4, &cp);
             if (n > 0) {
                 gbuf_put(b, (const char *)s, (size_t)n);
                 s += n;

@@ -48,36 +48,6 @@ static void puts_(vd_json *j, const char *s)
     put(j, s, strlen(s));
 }
 
-/* Length of the valid UTF-8 sequence at s (1..4), or 0 if invalid. */
-static int utf8_len(const unsigned char *s)
-{
-    unsigned c = s[0];
-    if (c < 0x80)
-        return 1;
-    int n;
-    unsigned min;
-    if (c >= 0xc2 && c <= 0xdf) {
-        n = 2;
-        min = 0x80;
-    } else if (c >= 0xe0 && c <= 0xef) {
-        n = 3;
-        min = 0x800;
-    } else if (c >= 0xf0 && c <= 0xf4) {
-        n = 4;
-        min = 0x10000;
-    } else {
-        return 0;
-    }
-    unsigned cp = c & (0x7fu >> n);
-    for (int i = 1; i < n; i++) {
-        if ((s[i] & 0xc0) != 0x80)
-            return 0;
-        cp = cp << 6 | (s[i] & 0x3fu);
-    }
-    if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff))
-        return 0;
-    return n;
-}
 
 static void put_string(vd_json *j, const char *str)
 {
@@ -113,7 +83,8 @@ static void put_string(vd_json *j, const char *str)
             }
             s++;
         } else {
-            int n = utf8_len(s);
+            unsigned cp;
+            int n = vd_utf8_decode(s, 4, &cp); /* NUL-terminated: a NUL ends any sequence */
             if (n > 0) {
                 put(j, (const char *)s, (size_t)n);
                 s += n;
@@ -237,4 +208,40 @@ void vd_json_null(vd_json *j, const char *key)
 {
     begin_value(j, key);
     puts_(j, "null");
+}
+
+int vd_utf8_decode(const unsigned char *s, size_t avail, unsigned *cp_out)
+{
+    if (avail == 0)
+        return 0;
+    unsigned c = s[0];
+    *cp_out = c;
+    if (c < 0x80)
+        return 1;
+    int n;
+    unsigned min;
+    if (c >= 0xc2 && c <= 0xdf) {
+        n = 2;
+        min = 0x80;
+    } else if (c >= 0xe0 && c <= 0xef) {
+        n = 3;
+        min = 0x800;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+        n = 4;
+        min = 0x10000;
+    } else {
+        return 0;
+    }
+    if (avail < (size_t)n)
+        return 0;
+    unsigned cp = c & (0x7fu >> n);
+    for (int i = 1; i < n; i++) {
+        if ((s[i] & 0xc0) != 0x80)
+            return 0;
+        cp = cp << 6 | (s[i] & 0x3fu);
+    }
+    if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff))
+        return 0;
+    *cp_out = cp;
+    return n;
 }
