@@ -1,0 +1,1331 @@
+/* vdtest plot — pictures of runs and sweeps, drawn by gnuplot.
+ *
+ * A run directory (summary.json and its trace) gets course.{png,svg}, the
+ * course from above (plots/course.gp), and trace.{png,svg}, the time
+ * histories (plots/trace.gp) with the scenario's golden underneath when
+ * there is one. Several run directories are drawn over one another into
+ * -o OUTDIR. A sweep directory (results.csv) gets sweep.{png,svg}: for a
+ * 1-D sweep the verdict and every KPI against the swept parameter
+ * (plots/sweep.gp); for a 2-D sweep the pass/fail map, map.{png,svg}, and
+ * the KPIs as maps (plots/map.gp).
+ *
+ * This file checks the inputs (so that gnuplot is never asked for a column
+ * that is not there), works out what to draw, and runs gnuplot as a child
+ * process, `gnuplot -d -e "VARIABLES" SCRIPT`, once per picture. The
+ * scripts are files of the source tree, found from the binary's location
+ * (see find_scripts); they also run on their own. gnuplot writes under a
+ * temporary name that is renamed when it succeeded. */
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <spawn.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include "cli.h"
+#include "vdtest/golden.h"
+#include "vdtest/io.h"
+
+extern char **environ;
+
+#define MAX_RUNS 9       /* trace.gp and course.gp take trace, trace2..trace9 */
+#define MAX_HEADER 65536 /* longest trace header line read */
+#define MAX_TABLE (1024L * 1024 * 1024)
+
+static const char usage_text[] =
+    "usage: vdtest plot DIR... [-o OUTDIR] [--golden DIR | --no-golden]\n"
+    "                   [--label TEXT]... [--kpis LIST] [--format png,svg]\n"
+    "\n"
+    "Draw a run or a sweep with gnuplot, as PNG and SVG, next to the data (or\n"
+    "into OUTDIR), and print the files written.\n"
+    "\n"
+    "  run directory (summary.json + trace):\n"
+    "    course.png   the course from above: CG path, the vehicle's footprint\n"
+    "                 every 0.5 s, the cones (hit ones marked) and the CG set\n"
+    "                 point from course.csv; both axes to the same scale\n"
+    "    trace.png    speed, steering-wheel angle, lateral acceleration, yaw\n"
+    "                 rate, roll and wheel loads against time, with the\n"
+    "                 scenario's golden (GOLDEN/NAME/trace.csv.gz) underneath\n"
+    "  several run directories: the same two pictures with the runs drawn\n"
+    "    over one another (needs -o)\n"
+    "  sweep directory (results.csv of vdtest sweep):\n"
+    "    sweep.png    1-D: the verdict and each KPI against the swept parameter,\n"
+    "                 pass / fail / fail by rollover / error marked;\n"
+    "                 2-D: each KPI as a map over the two parameters\n"
+    "    map.png      2-D: the pass/fail map\n"
+    "\n"
+    "Options:\n"
+    "  -o, --output OUTDIR  write the pictures here (created) instead of DIR\n"
+    "  --golden DIR         where the goldens are (default: golden)\n"
+    "  --no-golden          no golden overlay\n"
+    "  --label TEXT         a run's name in the key (default: its directory's\n"
+    "                       name); once per run directory, in their order\n"
+    "  --kpis LIST          a sweep's KPIs to draw, comma separated (default: every\n"
+    "                       KPI with a value)\n"
+    "  --format LIST        png, svg or png,svg (default)\n"
+    "  -h, --help           show this help\n"
+    "\n"
+    "The gnuplot scripts (plots/*.gp of the source tree) are looked for in\n"
+    "$VDTEST_PLOTS, then next to the binary (../plots, ../../plots,\n"
+    "../share/vdtest/plots from its directory), then in ./plots. gnuplot is\n"
+    "looked for in PATH (Debian: apt-get install gnuplot-nox).\n"
+    "\n"
+    "Exit codes: 0 pictures written, 2 bad input or usage (no such directory,\n"
+    "            neither a run nor a sweep, a trace without the signals drawn),\n"
+    "            3 gnuplot or its scripts not found, gnuplot failed, or an\n"
+    "            output could not be written.\n";
+
+enum { O_OUTPUT, O_GOLDEN, O_NO_GOLDEN, O_LABEL, O_KPIS, O_FORMAT, O_HELP };
+static const vd_opt opts[] = {
+    [O_OUTPUT] = {"output", 'o', 1}, [O_GOLDEN] = {"golden", 0, 1},
+    [O_NO_GOLDEN] = {"no-golden", 0, 0}, [O_LABEL] = {"label", 0, 1},
+    [O_KPIS] = {"kpis", 0, 1},       [O_FORMAT] = {"format", 0, 1},
+    [O_HELP] = {"help", 'h', 0},     {0, 0, 0},
+};
+
+/* ---- small helpers ----------------------------------------------------------- */
+
+/* snprintf that reports truncation: 0, or -1 (message printed) */
+__attribute__((format(printf, 3, 4))) static int fmt_path(char *buf, size_t n, const char *fmt,
+                                                         ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(buf, n, fmt, ap);
+    va_end(ap);
+    if (k < 0 || (size_t)k >= n) {
+        fprintf(stderr, "vdtest plot: path too long: %.80s...\n", buf);
+        return -1;
+    }
+    return 0;
+}
+
+/* snprintf for text shown to people (titles, labels, lists): a truncated
+ * text is still useful, so truncation is allowed here and nowhere else */
+__attribute__((format(printf, 3, 4))) static void textf(char *buf, size_t n, const char *fmt,
+                                                       ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(buf, n, fmt, ap);
+    va_end(ap);
+    if (k < 0 && n > 0)
+        buf[0] = '\0';
+}
+
+static int is_dir(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode);
+}
+
+/* The last component of a path, trailing slashes ignored, into out. */
+static void base_name(const char *path, char *out, size_t n)
+{
+    size_t len = strlen(path);
+    while (len > 1 && path[len - 1] == '/')
+        len--;
+    size_t b = len;
+    while (b > 0 && path[b - 1] != '/')
+        b--;
+    size_t m = len - b;
+    if (m >= n)
+        m = n - 1;
+    memcpy(out, path + b, m);
+    out[m] = '\0';
+}
+
+/* Copy s into out (n bytes), control characters as spaces. */
+static void copy_text(char *out, size_t n, const char *s)
+{
+    size_t i = 0;
+    for (; s && s[i] && i + 1 < n; i++)
+        out[i] = (unsigned char)s[i] < 0x20 ? ' ' : s[i];
+    out[i] = '\0';
+}
+
+/* A name gnuplot gets in a space-separated list: no spaces, quotes or
+ * control characters. */
+static int plain_name(const char *s)
+{
+    if (!*s)
+        return 0;
+    for (; *s; s++)
+        if ((unsigned char)*s <= ' ' || *s == '\'' || *s == '"' || *s == ',' || *s == 0x7f)
+            return 0;
+    return 1;
+}
+
+/* ---- the -e text: name='value'; ... ------------------------------------------ */
+
+typedef struct gpvars {
+    char *p;
+    size_t len, cap;
+    int failed;
+} gpvars;
+
+static void gv_put(gpvars *v, const char *s, size_t n)
+{
+    if (v->failed)
+        return;
+    if (v->len + n + 1 > v->cap) {
+        size_t cap = v->cap ? v->cap : 1024;
+        while (cap < v->len + n + 1)
+            cap *= 2;
+        char *q = realloc(v->p, cap);
+        if (!q) {
+            v->failed = 1;
+            return;
+        }
+        v->p = q;
+        v->cap = cap;
+    }
+    memcpy(v->p + v->len, s, n);
+    v->len += n;
+    v->p[v->len] = '\0';
+}
+
+/* name='value'; a quote in value doubled (gnuplot's single-quoted string),
+ * control characters as spaces */
+static void gv_str(gpvars *v, const char *name, const char *value)
+{
+    gv_put(v, name, strlen(name));
+    gv_put(v, "='", 2);
+    for (const char *s = value; *s; s++) {
+        if (*s == '\'')
+            gv_put(v, "''", 2);
+        else if ((unsigned char)*s < 0x20)
+            gv_put(v, " ", 1);
+        else
+            gv_put(v, s, 1);
+    }
+    gv_put(v, "'; ", 3);
+}
+
+static void gv_num(gpvars *v, const char *name, double x)
+{
+    char buf[64];
+    int k = snprintf(buf, sizeof buf, "=%.17g; ", x);
+    gv_put(v, name, strlen(name));
+    if (k > 0 && (size_t)k < sizeof buf)
+        gv_put(v, buf, (size_t)k);
+    else
+        v->failed = 1;
+}
+
+/* name N (e.g. trace2): "trace" for i == 0, else "trace<i+1>" */
+static void gv_str_i(gpvars *v, const char *name, int i, const char *value)
+{
+    char key[64];
+    if (i == 0)
+        snprintf(key, sizeof key, "%.40s", name);
+    else
+        snprintf(key, sizeof key, "%.40s%d", name, i + 1);
+    gv_str(v, key, value);
+}
+
+static void gv_num_i(gpvars *v, const char *name, int i, double x)
+{
+    char key[64];
+    if (i == 0)
+        snprintf(key, sizeof key, "%.40s", name);
+    else
+        snprintf(key, sizeof key, "%.40s%d", name, i + 1);
+    gv_num(v, key, x);
+}
+
+/* ---- finding gnuplot and the scripts ------------------------------------------- */
+
+static const char *const script_names[] = {"course.gp", "trace.gp", "sweep.gp", "map.gp"};
+
+static int has_scripts(const char *dir)
+{
+    char p[PATH_MAX];
+    for (size_t i = 0; i < sizeof script_names / sizeof script_names[0]; i++) {
+        int k = snprintf(p, sizeof p, "%s/%s", dir, script_names[i]);
+        if (k < 0 || (size_t)k >= sizeof p || !vd_file_exists(p))
+            return 0;
+    }
+    return 1;
+}
+
+/* The directory of the gnuplot scripts: $VDTEST_PLOTS, else relative to the
+ * binary (build/vdtest -> plots/, build/asan/vdtest -> plots/, an install's
+ * bin/vdtest -> share/vdtest/plots), else ./plots. 0 or -1 (message). */
+static int find_scripts(char *out, size_t n)
+{
+    const char *env = getenv("VDTEST_PLOTS");
+    if (env && *env) {
+        if (has_scripts(env)) {
+            copy_text(out, n, env);
+            return 0;
+        }
+        fprintf(stderr, "vdtest plot: VDTEST_PLOTS=%s does not hold the gnuplot scripts "
+                        "(course.gp, trace.gp, sweep.gp, map.gp)\n", env);
+        return -1;
+    }
+    char exe[PATH_MAX];
+    ssize_t k = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (k > 0 && (size_t)k < sizeof exe - 1) {
+        exe[k] = '\0';
+        char *slash = strrchr(exe, '/');
+        if (slash) {
+            *slash = '\0';
+            static const char *const rel[] = {"../plots", "../../plots", "../share/vdtest/plots"};
+            for (size_t i = 0; i < sizeof rel / sizeof rel[0]; i++) {
+                char cand[PATH_MAX];
+                int m = snprintf(cand, sizeof cand, "%s/%s", exe, rel[i]);
+                char real[PATH_MAX];
+                if (m > 0 && (size_t)m < sizeof cand && has_scripts(cand)) {
+                    copy_text(out, n, realpath(cand, real) ? real : cand);
+                    return 0;
+                }
+            }
+        }
+    }
+    if (has_scripts("plots")) {
+        copy_text(out, n, "plots");
+        return 0;
+    }
+    fprintf(stderr, "vdtest plot: cannot find the gnuplot scripts (plots/course.gp, ...): "
+                    "looked next to the binary and in ./plots; set VDTEST_PLOTS=DIR\n");
+    return -1;
+}
+
+/* gnuplot's path from PATH into out; 0, or -1 when it is not there. */
+static int find_gnuplot(char *out, size_t n)
+{
+    const char *path = getenv("PATH");
+    if (!path || !*path)
+        path = "/usr/bin:/bin";
+    const char *p = path;
+    for (;;) {
+        const char *e = strchr(p, ':');
+        size_t len = e ? (size_t)(e - p) : strlen(p);
+        char cand[PATH_MAX];
+        int k = len == 0 ? snprintf(cand, sizeof cand, "./gnuplot")
+                         : snprintf(cand, sizeof cand, "%.*s/gnuplot", (int)len, p);
+        struct stat sb;
+        if (k > 0 && (size_t)k < sizeof cand && stat(cand, &sb) == 0 && S_ISREG(sb.st_mode) &&
+            access(cand, X_OK) == 0) {
+            copy_text(out, n, cand);
+            return 0;
+        }
+        if (!e)
+            break;
+        p = e + 1;
+    }
+    return -1;
+}
+
+typedef struct plotter {
+    char gnuplot[PATH_MAX];
+    char scripts[PATH_MAX];
+    const char *outdir;
+    const char *formats[2]; /* "png", "svg"; NULL unused */
+    int nformats;
+} plotter;
+
+/* Run `gnuplot -d -e VARS SCRIPT` writing OUTDIR/NAME.FMT for each format
+ * (under a temporary name, renamed when gnuplot succeeded); print the
+ * files. gnuplot's stdout and stderr go to our stderr. 0 or -1. */
+static int render(const plotter *pl, const char *script, const char *name, gpvars *vars)
+{
+    char tmpbase[PATH_MAX], spath[PATH_MAX], fmts[16] = "";
+    if (fmt_path(tmpbase, sizeof tmpbase, "%s/.%s.tmp.%ld", pl->outdir, name, (long)getpid()) ||
+        fmt_path(spath, sizeof spath, "%s/%s", pl->scripts, script))
+        return -1;
+    for (int i = 0; i < pl->nformats; i++) {
+        strcat(fmts, i ? " " : "");
+        strcat(fmts, pl->formats[i]);
+    }
+    gv_str(vars, "out", tmpbase);
+    gv_str(vars, "formats", fmts);
+    if (vars->failed) {
+        fprintf(stderr, "vdtest plot: out of memory\n");
+        return -1;
+    }
+    char *argv[] = {(char *)pl->gnuplot, (char *)"-d", (char *)"-e", vars->p, spath, NULL};
+    posix_spawn_file_actions_t fa;
+    if (posix_spawn_file_actions_init(&fa) != 0 ||
+        posix_spawn_file_actions_adddup2(&fa, 2, 1) != 0) {
+        fprintf(stderr, "vdtest plot: cannot start gnuplot: out of memory\n");
+        return -1;
+    }
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid;
+    int err = posix_spawn(&pid, pl->gnuplot, &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (err != 0) {
+        fprintf(stderr, "vdtest plot: cannot run %s: %s\n", pl->gnuplot, strerror(err));
+        return -1;
+    }
+    int status;
+    while (waitpid(pid, &status, 0) < 0) {
+        if (errno != EINTR) {
+            fprintf(stderr, "vdtest plot: waiting for gnuplot: %s\n", strerror(errno));
+            return -1;
+        }
+    }
+    int ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    int rc = 0;
+    for (int i = 0; i < pl->nformats; i++) {
+        char tmp[PATH_MAX], fin[PATH_MAX];
+        if (fmt_path(tmp, sizeof tmp, "%s.%s", tmpbase, pl->formats[i]) ||
+            fmt_path(fin, sizeof fin, "%s/%s.%s", pl->outdir, name, pl->formats[i])) {
+            rc = -1;
+            continue;
+        }
+        if (!ok || rc != 0) {
+            remove(tmp);
+            continue;
+        }
+        if (!vd_file_exists(tmp)) {
+            fprintf(stderr, "vdtest plot: gnuplot wrote no %s\n", tmp);
+            rc = -1;
+        } else if (rename(tmp, fin) != 0) {
+            fprintf(stderr, "vdtest plot: %s: %s\n", fin, strerror(errno));
+            remove(tmp);
+            rc = -1;
+        } else {
+            printf("%s\n", fin);
+        }
+    }
+    if (!ok) {
+        if (WIFEXITED(status))
+            fprintf(stderr, "vdtest plot: gnuplot failed (exit status %d) on %s\n",
+                    WEXITSTATUS(status), spath);
+        else
+            fprintf(stderr, "vdtest plot: gnuplot was killed (signal %d) on %s\n",
+                    WIFSIGNALED(status) ? WTERMSIG(status) : 0, spath);
+        return -1;
+    }
+    return rc;
+}
+
+/* ---- runs -------------------------------------------------------------------- */
+
+typedef struct run_info {
+    char dir[PATH_MAX];
+    char trace[PATH_MAX];
+    char course[PATH_MAX]; /* "" when the run has none */
+    char scenario[256], vehicle[256], verdict[32], reason[512], label[256];
+    double front, rear, width; /* footprint about the CG [m] */
+    int has_footprint;
+} run_info;
+
+/* what course.gp and trace.gp draw */
+static const char *const run_signals[] = {"timer", "X",       "Y",       "yaw",     "vx",
+                                          "stw_angle", "ay",  "yaw_vel", "roll",    "Fz_FL",
+                                          "Fz_FR", "Fz_RL",   "Fz_RR"};
+#define N_RUN_SIGNALS (sizeof run_signals / sizeof run_signals[0])
+/* what trace.gp draws of a golden */
+static const char *const golden_signals[] = {"timer", "vx", "stw_angle", "ay", "yaw_vel",
+                                             "roll", "Fz_FL", "Fz_FR", "Fz_RL", "Fz_RR"};
+#define N_GOLDEN_SIGNALS (sizeof golden_signals / sizeof golden_signals[0])
+
+/* The first line of a trace (plain or gzip CSV) into buf. 0 or -1 (message). */
+static int trace_header(const char *path, char *buf, size_t n)
+{
+    gzFile g = gzopen(path, "rb");
+    if (!g) {
+        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
+        return -1;
+    }
+    char *line = gzgets(g, buf, (int)n);
+    gzclose(g);
+    if (!line || !strchr(buf, '\n')) {
+        fprintf(stderr, "%s: not a vdtest trace (no header line)\n", path);
+        return -1;
+    }
+    buf[strcspn(buf, "\r\n")] = '\0';
+    return 0;
+}
+
+static int header_has(const char *header, const char *name)
+{
+    size_t len = strlen(name);
+    for (const char *p = header;;) {
+        const char *e = strchr(p, ',');
+        size_t m = e ? (size_t)(e - p) : strlen(p);
+        if (m == len && strncmp(p, name, len) == 0)
+            return 1;
+        if (!e)
+            return 0;
+        p = e + 1;
+    }
+}
+
+/* The signals of names missing from the trace at path, as "a, b" in
+ * missing (empty when all are there). -1 when the header cannot be read. */
+static int missing_signals(const char *path, const char *const *names, size_t n,
+                           char *missing, size_t mn)
+{
+    char *hdr = malloc(MAX_HEADER);
+    if (!hdr) {
+        fprintf(stderr, "vdtest plot: out of memory\n");
+        return -1;
+    }
+    int rc = trace_header(path, hdr, MAX_HEADER);
+    missing[0] = '\0';
+    for (size_t i = 0; rc == 0 && i < n; i++) {
+        if (header_has(hdr, names[i]))
+            continue;
+        size_t l = strlen(missing);
+        textf(missing + l, mn - l, "%s%s", l ? ", " : "", names[i]);
+    }
+    free(hdr);
+    return rc;
+}
+
+/* The trace of a run directory: summary.json's "trace", else trace.csv.gz,
+ * else trace.csv. 0 or -1. */
+static int find_trace(const char *dir, const char *named, char *out, size_t n)
+{
+    if (named && *named && !strchr(named, '/')) {
+        if (fmt_path(out, n, "%s/%s", dir, named))
+            return -1;
+        if (vd_file_exists(out))
+            return 0;
+    }
+    static const char *const names[] = {"trace.csv.gz", "trace.csv"};
+    for (size_t i = 0; i < 2; i++) {
+        if (fmt_path(out, n, "%s/%s", dir, names[i]))
+            return -1;
+        if (vd_file_exists(out))
+            return 0;
+    }
+    return -1;
+}
+
+static const char *jstr(const vd_jvalue *o, const char *key)
+{
+    const vd_jvalue *v = vd_jget(o, key);
+    return v && v->kind == VD_JSTRING ? v->string : NULL;
+}
+
+static int jnum(const vd_jvalue *o, const char *key, double *x)
+{
+    const vd_jvalue *v = vd_jget(o, key);
+    if (!v || v->kind != VD_JNUMBER)
+        return 0;
+    *x = v->number;
+    return 1;
+}
+
+/* Read a run directory: summary.json, the trace (checked for the signals
+ * drawn), course.csv. 0 or -1 (message). */
+static int load_run(const char *dir, run_info *r)
+{
+    memset(r, 0, sizeof *r);
+    copy_text(r->dir, sizeof r->dir, dir);
+    char sp[PATH_MAX];
+    if (fmt_path(sp, sizeof sp, "%s/summary.json", dir))
+        return -1;
+    vd_jvalue j;
+    vd_error err;
+    if (vd_jparse_file(sp, &j, &err) != VD_OK) {
+        vd_print_error(&err);
+        return -1;
+    }
+    int rc = 0;
+    const char *scen = jstr(&j, "scenario");
+    if (j.kind != VD_JOBJECT || !scen) {
+        fprintf(stderr, "%s: not a vdtest summary (no \"scenario\")\n", sp);
+        rc = -1;
+        goto done;
+    }
+    copy_text(r->scenario, sizeof r->scenario, scen);
+    copy_text(r->vehicle, sizeof r->vehicle, jstr(&j, "vehicle"));
+    copy_text(r->verdict, sizeof r->verdict, jstr(&j, "verdict"));
+    copy_text(r->reason, sizeof r->reason, jstr(&j, "reason"));
+    const vd_jvalue *fp = vd_jget(&j, "footprint");
+    r->has_footprint = fp && jnum(fp, "front_m", &r->front) && jnum(fp, "rear_m", &r->rear) &&
+                       jnum(fp, "width_m", &r->width);
+    const vd_jvalue *tv = vd_jget(&j, "trace");
+    if (tv && tv->kind == VD_JNULL) {
+        fprintf(stderr, "%s: the run left no trace (verdict %s: %s); nothing to draw\n", dir,
+                r->verdict[0] ? r->verdict : "?", r->reason);
+        rc = -1;
+        goto done;
+    }
+    if (find_trace(dir, jstr(&j, "trace"), r->trace, sizeof r->trace) != 0) {
+        fprintf(stderr, "%s: no trace (trace.csv.gz or trace.csv)\n", dir);
+        rc = -1;
+        goto done;
+    }
+    char missing[1024];
+    if (missing_signals(r->trace, run_signals, N_RUN_SIGNALS, missing, sizeof missing) != 0) {
+        rc = -1;
+        goto done;
+    }
+    if (missing[0]) {
+        fprintf(stderr, "%s: the trace lacks signals the plots draw: %s (run with "
+                        "--set simulation.signals=default)\n", r->trace, missing);
+        rc = -1;
+        goto done;
+    }
+    if (fmt_path(r->course, sizeof r->course, "%s/course.csv", dir)) {
+        rc = -1;
+        goto done;
+    }
+    if (!vd_file_exists(r->course))
+        r->course[0] = '\0';
+done:
+    vd_jfree(&j);
+    return rc;
+}
+
+/* GOLDEN/NAME's trace for a scenario when it has the signals drawn and is
+ * not the run's own trace; "" otherwise. */
+static void find_golden(const char *golden_dir, int explicit_dir, const run_info *r,
+                        char *out, size_t n)
+{
+    out[0] = '\0';
+    char dir[PATH_MAX], cand[PATH_MAX];
+    int k = snprintf(dir, sizeof dir, "%s/%s", golden_dir, r->scenario);
+    if (k < 0 || (size_t)k >= sizeof dir || !is_dir(dir)) {
+        if (explicit_dir)
+            fprintf(stderr, "vdtest plot: note: no golden for %s in %s\n", r->scenario,
+                    golden_dir);
+        return;
+    }
+    if (find_trace(dir, NULL, cand, sizeof cand) != 0)
+        return;
+    char a[PATH_MAX], b[PATH_MAX];
+    if (realpath(cand, a) && realpath(r->trace, b) && strcmp(a, b) == 0)
+        return; /* plotting the golden itself */
+    char missing[1024];
+    if (missing_signals(cand, golden_signals, N_GOLDEN_SIGNALS, missing, sizeof missing) != 0 ||
+        missing[0]) {
+        fprintf(stderr, "vdtest plot: note: golden %s not drawn%s%s\n", cand,
+                missing[0] ? ": it lacks " : "", missing);
+        return;
+    }
+    copy_text(out, n, cand);
+}
+
+static int plot_runs(const plotter *pl, char **dirs, int ndirs, char **labels,
+                     const char *golden_dir, int explicit_golden, int no_golden)
+{
+    run_info *runs = calloc((size_t)ndirs, sizeof *runs);
+    gpvars v = {0};
+    int rc = VD_EXIT_PASS;
+    if (!runs) {
+        fprintf(stderr, "vdtest plot: out of memory\n");
+        return VD_EXIT_INTERNAL;
+    }
+    for (int i = 0; i < ndirs; i++) {
+        if (load_run(dirs[i], &runs[i]) != 0) {
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+        char b[200];
+        if (labels[i])
+            copy_text(b, sizeof b, labels[i]);
+        else
+            base_name(dirs[i], b, sizeof b);
+        if (ndirs == 1)
+            textf(runs[i].label, sizeof runs[i].label, "%s", b);
+        else
+            textf(runs[i].label, sizeof runs[i].label, "%s (%s)", b,
+                     runs[i].verdict[0] ? runs[i].verdict : "?");
+    }
+    char golden[PATH_MAX] = "";
+    if (!no_golden) {
+        int same = 1;
+        for (int i = 1; i < ndirs; i++)
+            same = same && strcmp(runs[i].scenario, runs[0].scenario) == 0;
+        if (same)
+            find_golden(golden_dir, explicit_golden, &runs[0], golden, sizeof golden);
+    }
+
+    /* the title: scenario (vehicle): verdict (reason); several runs: the
+     * scenario once, the verdicts are in the key */
+    char title[1024];
+    if (ndirs == 1) {
+        const run_info *r = &runs[0];
+        textf(title, sizeof title, "%s (%s): %s%s%s%s", r->scenario, r->vehicle, r->verdict,
+                 r->reason[0] ? " (" : "", r->reason, r->reason[0] ? ")" : "");
+    } else {
+        size_t l = 0;
+        title[0] = '\0';
+        for (int i = 0; i < ndirs && l + 1 < sizeof title; i++) {
+            int dup = 0;
+            for (int k = 0; k < i; k++)
+                dup = dup || strcmp(runs[k].scenario, runs[i].scenario) == 0;
+            if (!dup) {
+                textf(title + l, sizeof title - l, "%s%s (%s)", l ? ", " : "",
+                         runs[i].scenario, runs[i].vehicle);
+                l = strlen(title);
+            }
+        }
+        const char *sep = " \xe2\x80\x94 "; /* an em dash between scenario and reasons */
+        for (int i = 0; i < ndirs && l + 1 < sizeof title; i++)
+            if (runs[i].reason[0]) {
+                textf(title + l, sizeof title - l, "%s%s: %s", sep, runs[i].label,
+                         runs[i].reason);
+                l = strlen(title);
+                sep = "; ";
+            }
+    }
+
+    /* course from above */
+    for (int i = 0; i < ndirs; i++) {
+        gv_str_i(&v, "trace", i, runs[i].trace);
+        gv_str_i(&v, "label", i, ndirs == 1 && !labels[0] ? "CG path" : runs[i].label);
+        if (runs[i].has_footprint) {
+            gv_num_i(&v, "front", i, runs[i].front);
+            gv_num_i(&v, "rear", i, runs[i].rear);
+            gv_num_i(&v, "width", i, runs[i].width);
+        }
+    }
+    for (int i = 0; i < ndirs; i++)
+        if (runs[i].course[0]) {
+            gv_str(&v, "course", runs[i].course);
+            break;
+        }
+    gv_str(&v, "title", title);
+    if (render(pl, "course.gp", "course", &v) != 0) {
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+
+    /* time histories */
+    v.len = 0;
+    for (int i = 0; i < ndirs; i++) {
+        gv_str_i(&v, "trace", i, runs[i].trace);
+        gv_str_i(&v, "label", i, runs[i].label);
+    }
+    if (golden[0]) {
+        gv_str(&v, "golden", golden);
+        char gl[PATH_MAX + 16];
+        textf(gl, sizeof gl, "golden (%s)", golden_dir);
+        gv_str(&v, "golden_label", gl);
+    }
+    gv_str(&v, "title", title);
+    if (render(pl, "trace.gp", "trace", &v) != 0)
+        rc = VD_EXIT_INTERNAL;
+cleanup:
+    free(v.p);
+    free(runs);
+    return rc;
+}
+
+/* ---- sweeps ------------------------------------------------------------------ */
+
+/* A CSV table read whole: RFC 4180 fields (quoted fields may hold commas,
+ * doubled quotes and newlines), unquoted in place. */
+typedef struct csv_table {
+    char *text;
+    char ***rows; /* rows[r][c], r = 0 the header */
+    int *ncols;
+    int nrows;
+} csv_table;
+
+static void csv_free(csv_table *t)
+{
+    for (int r = 0; r < t->nrows; r++)
+        free(t->rows[r]);
+    free(t->rows);
+    free(t->ncols);
+    free(t->text);
+    memset(t, 0, sizeof *t);
+}
+
+static int csv_read(const char *path, csv_table *t)
+{
+    memset(t, 0, sizeof *t);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
+        return -1;
+    }
+    size_t cap = 65536, len = 0;
+    t->text = malloc(cap);
+    while (t->text) {
+        if (len + 1 >= cap) {
+            if (cap >= (size_t)MAX_TABLE)
+                break;
+            char *q = realloc(t->text, cap * 2);
+            if (!q) {
+                free(t->text);
+                t->text = NULL;
+                break;
+            }
+            t->text = q;
+            cap *= 2;
+        }
+        size_t k = fread(t->text + len, 1, cap - len - 1, f);
+        len += k;
+        if (k == 0)
+            break;
+    }
+    int bad = ferror(f) || !t->text || len + 1 >= cap;
+    fclose(f);
+    if (bad) {
+        fprintf(stderr, "%s: cannot read (error, too large or out of memory)\n", path);
+        csv_free(t);
+        return -1;
+    }
+    t->text[len] = '\0';
+
+    int rcap = 0;
+    char *p = t->text, *end = t->text + len;
+    while (p < end) {
+        if (t->nrows == rcap) {
+            rcap = rcap ? 2 * rcap : 256;
+            char ***nr = realloc(t->rows, (size_t)rcap * sizeof *nr);
+            int *nc = realloc(t->ncols, (size_t)rcap * sizeof *nc);
+            if (nr)
+                t->rows = nr;
+            if (nc)
+                t->ncols = nc;
+            if (!nr || !nc)
+                goto oom;
+        }
+        int fcap = 16, nf = 0;
+        char **fields = malloc((size_t)fcap * sizeof *fields);
+        if (!fields)
+            goto oom;
+        for (;;) {
+            if (nf == fcap) {
+                fcap *= 2;
+                char **q = realloc(fields, (size_t)fcap * sizeof *q);
+                if (!q) {
+                    free(fields);
+                    goto oom;
+                }
+                fields = q;
+            }
+            char *w = p;
+            fields[nf++] = w;
+            if (*p == '"') {
+                p++;
+                for (;;) {
+                    if (p >= end) {
+                        fprintf(stderr, "%s: row %d: a quoted field is not closed\n", path,
+                                t->nrows + 1);
+                        free(fields);
+                        csv_free(t);
+                        return -1;
+                    }
+                    if (*p == '"' && p[1] == '"') {
+                        *w++ = '"';
+                        p += 2;
+                    } else if (*p == '"') {
+                        p++;
+                        break;
+                    } else {
+                        *w++ = *p++;
+                    }
+                }
+            }
+            while (p < end && *p != ',' && *p != '\n' && *p != '\r')
+                *w++ = *p++;
+            char sep = p < end ? *p : '\n';
+            *w = '\0';
+            if (sep == ',') {
+                p++;
+                continue;
+            }
+            if (p < end && *p == '\r')
+                p++;
+            if (p < end && *p == '\n')
+                p++;
+            break;
+        }
+        if (nf == 1 && fields[0][0] == '\0') { /* a blank line */
+            free(fields);
+            continue;
+        }
+        t->rows[t->nrows] = fields;
+        t->ncols[t->nrows] = nf;
+        t->nrows++;
+    }
+    return 0;
+oom:
+    fprintf(stderr, "%s: out of memory\n", path);
+    csv_free(t);
+    return -1;
+}
+
+/* A number, possibly followed by a unit ("0.9", "55 km/h", "-3e-2 m"):
+ * 1 and the unit (trimmed) in unit, else 0. */
+static int number_unit(const char *s, double *x, const char **unit)
+{
+    char *e;
+    while (*s == ' ')
+        s++;
+    errno = 0;
+    *x = strtod(s, &e);
+    if (e == s || errno == ERANGE || !isfinite(*x))
+        return 0;
+    while (*e == ' ')
+        e++;
+    *unit = e;
+    return 1;
+}
+
+typedef struct str_idx {
+    const char *s;
+    int i;
+} str_idx;
+
+static int cmp_str_idx(const void *a, const void *b)
+{
+    const str_idx *x = a, *y = b;
+    int c = strcmp(x->s, y->s);
+    return c ? c : (x->i > y->i) - (x->i < y->i);
+}
+
+static int cmp_u64(const void *a, const void *b)
+{
+    unsigned long long x = *(const unsigned long long *)a, y = *(const unsigned long long *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Codes 0..k-1 of the distinct values of vals[0..n) (by text); returns k,
+ * -1 out of memory. */
+static int distinct_codes(const char *const *vals, int n, int *code)
+{
+    str_idx *si = malloc((size_t)(n > 0 ? n : 1) * sizeof *si);
+    if (!si)
+        return -1;
+    for (int i = 0; i < n; i++)
+        si[i] = (str_idx){vals[i], i};
+    qsort(si, (size_t)n, sizeof *si, cmp_str_idx);
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        if (i > 0 && strcmp(si[i].s, si[i - 1].s) != 0)
+            k++;
+        code[si[i].i] = k;
+    }
+    free(si);
+    return n > 0 ? k + 1 : 0;
+}
+
+static int distinct_pairs(const int *a, const int *b, int n)
+{
+    unsigned long long *key = malloc((size_t)(n > 0 ? n : 1) * sizeof *key);
+    if (!key)
+        return -1;
+    for (int i = 0; i < n; i++)
+        key[i] = ((unsigned long long)(unsigned)a[i] << 32) | (unsigned)b[i];
+    qsort(key, (size_t)n, sizeof *key, cmp_u64);
+    int k = n > 0;
+    for (int i = 1; i < n; i++)
+        k += key[i] != key[i - 1];
+    free(key);
+    return k;
+}
+
+typedef struct sweep_param {
+    int col;
+    int ndistinct;
+    int numeric;
+    char unit[64]; /* the values' common unit, "" when none or mixed */
+    int *code;
+} sweep_param;
+
+static int plot_sweep(const plotter *pl, const char *dir, const char *kpi_list)
+{
+    char path[PATH_MAX];
+    if (fmt_path(path, sizeof path, "%s/results.csv", dir))
+        return VD_EXIT_USAGE;
+    csv_table t;
+    if (csv_read(path, &t) != 0)
+        return VD_EXIT_USAGE;
+    int rc = VD_EXIT_PASS;
+    sweep_param *params = NULL;
+    int *kcols = NULL, nk = 0;
+    const char **vals = NULL;
+    gpvars v = {0};
+
+    if (t.nrows < 1 || t.ncols[0] < 1 || strcmp(t.rows[0][0], "point") != 0) {
+        fprintf(stderr, "%s: not a sweep table (the header starts with 'point')\n", path);
+        rc = VD_EXIT_USAGE;
+        goto cleanup;
+    }
+    char **hdr = t.rows[0];
+    int ncol = t.ncols[0], cverdict = -1, creason = -1;
+    for (int c = 0; c < ncol; c++) {
+        if (strcmp(hdr[c], "verdict") == 0 && cverdict < 0)
+            cverdict = c;
+        if (strcmp(hdr[c], "reason") == 0 && creason < 0)
+            creason = c;
+    }
+    int nrow = t.nrows - 1;
+    if (cverdict < 2 || creason != cverdict + 1 || nrow < 1) {
+        fprintf(stderr, "%s: not a sweep table (point, parameters..., verdict, reason, KPIs...)"
+                        "%s\n", path, nrow < 1 ? ": no rows" : "");
+        rc = VD_EXIT_USAGE;
+        goto cleanup;
+    }
+    for (int r = 1; r < t.nrows; r++)
+        if (t.ncols[r] != ncol) {
+            fprintf(stderr, "%s: row %d has %d fields, the header %d\n", path, r + 1,
+                    t.ncols[r], ncol);
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+
+    /* the parameters: numeric?, unit, distinct values */
+    int np = cverdict - 1;
+    params = calloc((size_t)np, sizeof *params);
+    vals = malloc((size_t)nrow * sizeof *vals);
+    if (!params || !vals) {
+        fprintf(stderr, "vdtest plot: out of memory\n");
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    for (int i = 0; i < np; i++) {
+        sweep_param *sp = &params[i];
+        sp->col = i + 1;
+        sp->numeric = 1;
+        sp->code = malloc((size_t)nrow * sizeof *sp->code);
+        if (!sp->code) {
+            fprintf(stderr, "vdtest plot: out of memory\n");
+            rc = VD_EXIT_INTERNAL;
+            goto cleanup;
+        }
+        int mixed = 0;
+        for (int r = 0; r < nrow; r++) {
+            const char *s = t.rows[r + 1][sp->col], *unit;
+            double x;
+            vals[r] = s;
+            if (!number_unit(s, &x, &unit)) {
+                sp->numeric = 0;
+            } else if (r == 0) {
+                copy_text(sp->unit, sizeof sp->unit, unit);
+            } else if (strcmp(sp->unit, unit) != 0) {
+                mixed = 1;
+            }
+        }
+        if (mixed)
+            sp->unit[0] = '\0';
+        sp->ndistinct = distinct_codes(vals, nrow, sp->code);
+        if (sp->ndistinct < 0) {
+            fprintf(stderr, "vdtest plot: out of memory\n");
+            rc = VD_EXIT_INTERNAL;
+            goto cleanup;
+        }
+    }
+    /* the independent axes: a parameter that is constant, or a function of
+     * an earlier axis (zipped with it), is not one */
+    int axes[2], naxes = 0, nindep = 0;
+    char indep_names[512] = "";
+    for (int i = 0; i < np; i++) {
+        int dep = params[i].ndistinct <= 1;
+        for (int k = 0; !dep && k < i; k++) {
+            if (params[k].ndistinct <= 1)
+                continue;
+            int pairs = distinct_pairs(params[k].code, params[i].code, nrow);
+            dep = pairs == params[k].ndistinct;
+        }
+        if (dep)
+            continue;
+        if (naxes < 2)
+            axes[naxes++] = i;
+        nindep++;
+        size_t l = strlen(indep_names);
+        textf(indep_names + l, sizeof indep_names - l, "%s%s", l ? ", " : "",
+                 hdr[params[i].col]);
+    }
+    if (nindep > 2) {
+        fprintf(stderr, "%s: %d independent swept parameters (%s): vdtest plot draws 1-D and "
+                        "2-D sweeps\n", path, nindep, indep_names);
+        rc = VD_EXIT_USAGE;
+        goto cleanup;
+    }
+    if (naxes == 0 && np > 0)
+        axes[naxes++] = 0; /* one point, or every parameter constant */
+    if (naxes == 0) {
+        fprintf(stderr, "%s: no swept parameter between 'point' and 'verdict'\n", path);
+        rc = VD_EXIT_USAGE;
+        goto cleanup;
+    }
+    if (naxes == 2 && (!params[axes[0]].numeric || !params[axes[1]].numeric)) {
+        fprintf(stderr, "%s: the map needs numeric parameters; %s is not\n", path,
+                hdr[params[params[axes[0]].numeric ? axes[1] : axes[0]].col]);
+        rc = VD_EXIT_USAGE;
+        goto cleanup;
+    }
+
+    /* the KPIs: the requested ones, else every one with a value */
+    kcols = malloc((size_t)ncol * sizeof *kcols);
+    if (!kcols) {
+        fprintf(stderr, "vdtest plot: out of memory\n");
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    if (kpi_list) {
+        const char *p = kpi_list;
+        while (*p) {
+            const char *e = strchr(p, ',');
+            size_t m = e ? (size_t)(e - p) : strlen(p);
+            int found = -1;
+            for (int c = creason + 1; c < ncol; c++)
+                if (strlen(hdr[c]) == m && strncmp(hdr[c], p, m) == 0)
+                    found = c;
+            if (found < 0) {
+                fprintf(stderr, "vdtest plot: --kpis: '%.*s' is not a KPI of %s; it has:", (int)m,
+                        p, path);
+                for (int c = creason + 1; c < ncol; c++)
+                    fprintf(stderr, " %s", hdr[c]);
+                fputc('\n', stderr);
+                rc = VD_EXIT_USAGE;
+                goto cleanup;
+            }
+            kcols[nk++] = found;
+            p = e ? e + 1 : p + m;
+        }
+    } else {
+        for (int c = creason + 1; c < ncol; c++) {
+            int any = 0;
+            for (int r = 1; r <= nrow && !any; r++) {
+                double x;
+                const char *unit;
+                any = number_unit(t.rows[r][c], &x, &unit) && !*unit;
+            }
+            if (any)
+                kcols[nk++] = c;
+        }
+    }
+    char kpis[8192] = "";
+    for (int i = 0; i < nk; i++) {
+        if (!plain_name(hdr[kcols[i]])) {
+            fprintf(stderr, "vdtest plot: note: KPI column \"%s\" not drawn (its name)\n",
+                    hdr[kcols[i]]);
+            continue;
+        }
+        size_t l = strlen(kpis);
+        if (l + strlen(hdr[kcols[i]]) + 2 >= sizeof kpis)
+            break;
+        textf(kpis + l, sizeof kpis - l, "%s%s", l ? " " : "", hdr[kcols[i]]);
+    }
+
+    /* the title: the directory, the points, the verdicts */
+    int npass = 0, nfail = 0, nroll = 0, nerr = 0;
+    for (int r = 1; r <= nrow; r++) {
+        const char *vd = t.rows[r][cverdict];
+        if (strcmp(vd, "pass") == 0)
+            npass++;
+        else if (strcmp(vd, "fail") == 0 && strstr(t.rows[r][creason], "rollover"))
+            nroll++;
+        else if (strcmp(vd, "fail") == 0)
+            nfail++;
+        else
+            nerr++;
+    }
+    char name[256], title[512];
+    base_name(dir, name, sizeof name);
+    int tl = snprintf(title, sizeof title, "%s: %d point%s: %d pass, %d fail, %d rollover", name,
+                      nrow, nrow == 1 ? "" : "s", npass, nfail, nroll);
+    if (nerr && tl > 0 && (size_t)tl < sizeof title)
+        textf(title + tl, sizeof title - (size_t)tl, ", %d error", nerr);
+
+    char xlabel[512], ylabel[512];
+    const sweep_param *px = &params[axes[0]];
+    textf(xlabel, sizeof xlabel, "%s%s%s%s", hdr[px->col], px->unit[0] ? " [" : "",
+             px->unit, px->unit[0] ? "]" : "");
+    if (naxes == 1) {
+        gv_str(&v, "table", path);
+        gv_str(&v, "param", hdr[px->col]);
+        gv_str(&v, "xlabel", xlabel);
+        gv_num(&v, "xnumeric", px->numeric);
+        gv_str(&v, "kpis", kpis);
+        gv_str(&v, "title", title);
+        if (render(pl, "sweep.gp", "sweep", &v) != 0)
+            rc = VD_EXIT_INTERNAL;
+    } else {
+        const sweep_param *py = &params[axes[1]];
+        textf(ylabel, sizeof ylabel, "%s%s%s%s", hdr[py->col], py->unit[0] ? " [" : "",
+                 py->unit, py->unit[0] ? "]" : "");
+        for (int pass = 0; pass < 2 && rc == VD_EXIT_PASS; pass++) {
+            if (pass == 1 && !kpis[0])
+                break;
+            v.len = 0;
+            gv_str(&v, "table", path);
+            gv_str(&v, "xparam", hdr[px->col]);
+            gv_str(&v, "yparam", hdr[py->col]);
+            gv_str(&v, "xlabel", xlabel);
+            gv_str(&v, "ylabel", ylabel);
+            gv_str(&v, "kpis", pass == 0 ? "" : kpis);
+            gv_str(&v, "title", title);
+            if (render(pl, "map.gp", pass == 0 ? "map" : "sweep", &v) != 0)
+                rc = VD_EXIT_INTERNAL;
+        }
+    }
+cleanup:
+    if (params)
+        for (int i = 0; i < np; i++)
+            free(params[i].code);
+    free(params);
+    free(vals);
+    free(kcols);
+    free(v.p);
+    csv_free(&t);
+    return rc;
+}
+
+/* ---- the command --------------------------------------------------------------- */
+
+int vd_cmd_plot(int argc, char **argv)
+{
+    char **dirs = calloc((size_t)argc, sizeof *dirs);
+    char **labels = calloc((size_t)argc, sizeof *labels);
+    int ndirs = 0, nlabels = 0, no_golden = 0, explicit_golden = 0;
+    const char *outdir = NULL, *golden_dir = "golden", *kpis = NULL, *format = "png,svg";
+    int rc = VD_EXIT_PASS;
+    if (!dirs || !labels) {
+        fprintf(stderr, "vdtest plot: out of memory\n");
+        free(dirs);
+        free(labels);
+        return VD_EXIT_INTERNAL;
+    }
+    vd_optparse p;
+    vd_opt_init(&p, argc, argv);
+    for (;;) {
+        int k = vd_opt_next(&p, opts);
+        if (k == VD_OPT_END)
+            break;
+        if (k == VD_OPT_ERROR) {
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+        switch (k) {
+        case VD_OPT_POSITIONAL:
+            dirs[ndirs++] = (char *)p.arg;
+            break;
+        case O_OUTPUT:
+            outdir = p.arg;
+            break;
+        case O_GOLDEN:
+            golden_dir = p.arg;
+            explicit_golden = 1;
+            break;
+        case O_NO_GOLDEN:
+            no_golden = 1;
+            break;
+        case O_LABEL:
+            labels[nlabels++] = (char *)p.arg;
+            break;
+        case O_KPIS:
+            kpis = p.arg;
+            break;
+        case O_FORMAT:
+            format = p.arg;
+            break;
+        case O_HELP:
+            fputs(usage_text, stdout);
+            goto cleanup;
+        default:
+            break;
+        }
+    }
+    plotter pl;
+    memset(&pl, 0, sizeof pl);
+    if (strcmp(format, "png") == 0 || strcmp(format, "svg") == 0) {
+        pl.formats[pl.nformats++] = format;
+    } else if (strcmp(format, "png,svg") == 0 || strcmp(format, "svg,png") == 0) {
+        pl.formats[pl.nformats++] = "png";
+        pl.formats[pl.nformats++] = "svg";
+    } else {
+        rc = vd_usage_error("plot", "--format: png, svg or png,svg, got '%s'", format);
+        goto cleanup;
+    }
+    if (ndirs == 0) {
+        rc = vd_usage_error("plot", "needs a run or sweep directory");
+        goto cleanup;
+    }
+    if (ndirs > MAX_RUNS) {
+        rc = vd_usage_error("plot", "at most %d run directories in one picture", MAX_RUNS);
+        goto cleanup;
+    }
+    if (nlabels > 0 && nlabels != ndirs) {
+        rc = vd_usage_error("plot", "%d --label for %d director%s: one per run directory",
+                            nlabels, ndirs, ndirs == 1 ? "y" : "ies");
+        goto cleanup;
+    }
+    if (no_golden && explicit_golden) {
+        rc = vd_usage_error("plot", "--golden and --no-golden together");
+        goto cleanup;
+    }
+
+    /* what each directory is: a sweep (results.csv) or a run (summary.json) */
+    int nsweep = 0;
+    for (int i = 0; i < ndirs; i++) {
+        char a[PATH_MAX], b[PATH_MAX];
+        if (!is_dir(dirs[i])) {
+            fprintf(stderr, "vdtest plot: %s: no such directory\n", dirs[i]);
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+        if (fmt_path(a, sizeof a, "%s/results.csv", dirs[i]) ||
+            fmt_path(b, sizeof b, "%s/summary.json", dirs[i])) {
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+        if (vd_file_exists(a)) {
+            nsweep++;
+        } else if (!vd_file_exists(b)) {
+            fprintf(stderr, "vdtest plot: %s: neither a run (summary.json) nor a sweep "
+                            "(results.csv)\n", dirs[i]);
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
+    }
+    if (nsweep > 0 && ndirs > 1) {
+        rc = vd_usage_error("plot", "one sweep directory at a time (several run directories "
+                                    "are drawn together)");
+        goto cleanup;
+    }
+    if (ndirs > 1 && !outdir) {
+        rc = vd_usage_error("plot", "several run directories need -o OUTDIR for the pictures");
+        goto cleanup;
+    }
+    if (nlabels > 0 && nsweep > 0) {
+        rc = vd_usage_error("plot", "--label is for run directories");
+        goto cleanup;
+    }
+    if (kpis && nsweep == 0) {
+        rc = vd_usage_error("plot", "--kpis is for a sweep directory");
+        goto cleanup;
+    }
+
+    if (find_gnuplot(pl.gnuplot, sizeof pl.gnuplot) != 0) {
+        fprintf(stderr, "vdtest plot: gnuplot not found: install gnuplot-nox "
+                        "(Debian: apt-get install gnuplot-nox; or put gnuplot in PATH)\n");
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    if (find_scripts(pl.scripts, sizeof pl.scripts) != 0) {
+        rc = VD_EXIT_INTERNAL;
+        goto cleanup;
+    }
+    pl.outdir = outdir ? outdir : dirs[0];
+    if (outdir) {
+        vd_error err;
+        if (vd_mkdir_p(outdir, &err) != VD_OK) {
+            vd_print_error(&err);
+            rc = VD_EXIT_INTERNAL;
+            goto cleanup;
+        }
+    }
+    if (nsweep)
+        rc = plot_sweep(&pl, dirs[0], kpis);
+    else
+        rc = plot_runs(&pl, dirs, ndirs, labels, golden_dir, explicit_golden, no_golden);
+cleanup:
+    free(dirs);
+    free(labels);
+    return rc;
+}
