@@ -88,6 +88,12 @@ set datafile separator whitespace
 set datafile nocolumnheaders
 n = |$t|
 
+# one x range for every panel (a KPI with values at a few points only
+# must not get a range of its own)
+stats $t using 1 nooutput
+_xp = STATS_max > STATS_min ? 0.03 * (STATS_max - STATS_min) : (STATS_max != 0 ? 0.05 * abs(STATS_max) : 0.5)
+xlo = xnumeric ? STATS_min - _xp : -0.5; xhi = xnumeric ? STATS_max + _xp : STATS_max + 0.5
+
 npanels = 1 + nk
 if (!exists("cols")) { cols = npanels <= 2 ? 1 : (npanels <= 6 ? 2 : 3) }
 rows = ceil(npanels * 1.0 / cols)
@@ -117,7 +123,8 @@ do for [fmt in formats] {
     set lmargin 10
     set xlabel xlabel offset 0, 0.4
     unset key
-    set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05
+    set offsets 0, 0, graph 0.05, graph 0.05
+    set xrange [xlo:xhi]
     if (!xnumeric) {
         set xtics rotate by -45 ()
         do for [_r = 1:n] { set xtics add ($labels[_r] _r - 1) }

@@ -222,6 +222,14 @@ EOF
     run "$VDTEST" plot "$BATS_TEST_TMPDIR/z" --format svg
     [ "$status" -eq 0 ]
     [ -e "$BATS_TEST_TMPDIR/z/sweep.svg" ] && [ ! -e "$BATS_TEST_TMPDIR/z/map.svg" ]
+    # a parameter with text values (road.mu: dry, wet, ...): one tic per row
+    mkdir -p "$BATS_TEST_TMPDIR/text"
+    sed -e '1s/vehicle.cg_height/road.mu/' -e '2,$s/^\([0-9]*\),[0-9.]*,/\1,mu-\1,/' \
+        "$D/sweep1/results.csv" >"$BATS_TEST_TMPDIR/text/results.csv"
+    run "$VDTEST" plot "$BATS_TEST_TMPDIR/text" --format svg --kpis max_roll_deg
+    [ "$status" -eq 0 ]
+    run svg_text "$BATS_TEST_TMPDIR/text/sweep.svg"
+    [[ "$output" == *"mu-0"* && "$output" == *"mu-4"* && "$output" == *road.mu* ]]
     mkdir -p "$BATS_TEST_TMPDIR/three"
     printf 'point,a,b,c,verdict,reason,k\n' >"$BATS_TEST_TMPDIR/three/results.csv"
     for i in 0 1 2 3 4 5 6 7; do
