@@ -935,6 +935,31 @@ typedef struct sweep_param {
     int *code;
 } sweep_param;
 
+/* The sweep's name for the title: manifest.json's identity.name and its
+ * base scenario ("cg-height-slalom (iso-slalom-55.yaml)"), else the
+ * directory's name. */
+static void sweep_name(const char *dir, char *out, size_t n)
+{
+    base_name(dir, out, n);
+    char mp[PATH_MAX];
+    int k = snprintf(mp, sizeof mp, "%s/manifest.json", dir);
+    if (k < 0 || (size_t)k >= sizeof mp || !vd_file_exists(mp))
+        return;
+    vd_jvalue j;
+    vd_error err;
+    if (vd_jparse_file(mp, &j, &err) != VD_OK)
+        return; /* the pictures need only results.csv */
+    const char *nm = jstr(vd_jget(&j, "identity"), "name");
+    const char *sc = jstr(vd_jget(&j, "scenario"), "path");
+    if (nm) {
+        char b[256] = "";
+        if (sc)
+            base_name(sc, b, sizeof b);
+        textf(out, n, "%s%s%s%s", nm, b[0] ? " (" : "", b, b[0] ? ")" : "");
+    }
+    vd_jfree(&j);
+}
+
 static int plot_sweep(const plotter *pl, const char *dir, const char *kpi_list)
 {
     char path[PATH_MAX];
@@ -1125,8 +1150,8 @@ static int plot_sweep(const plotter *pl, const char *dir, const char *kpi_list)
         else
             nerr++;
     }
-    char name[256], title[512];
-    base_name(dir, name, sizeof name);
+    char name[512], title[1024];
+    sweep_name(dir, name, sizeof name);
     int tl = snprintf(title, sizeof title, "%s: %d point%s: %d pass, %d fail, %d rollover", name,
                       nrow, nrow == 1 ? "" : "s", npass, nfail, nroll);
     if (nerr && tl > 0 && (size_t)tl < sizeof title)
