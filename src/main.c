@@ -18,6 +18,8 @@ static const struct command {
     {"compare", vd_cmd_compare, "compare a result with a golden reference within tolerances"},
     {"check", vd_cmd_check, "run scenarios and compare them with their goldens (CI)"},
     {"golden", vd_cmd_golden, "run scenarios and store their results as the goldens"},
+    {"sweep", vd_cmd_sweep, "run a scenario over a grid of parameter values (results.csv)"},
+    {"merge", vd_cmd_merge, "join the shards of a sweep into one results.csv"},
     {"plot", vd_cmd_plot, "draw a run or a sweep with gnuplot (PNG, SVG)"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])

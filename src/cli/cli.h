@@ -26,6 +26,8 @@ int vd_cmd_bench(int argc, char **argv);
 int vd_cmd_compare(int argc, char **argv);
 int vd_cmd_check(int argc, char **argv);
 int vd_cmd_golden(int argc, char **argv);
+int vd_cmd_sweep(int argc, char **argv);
+int vd_cmd_merge(int argc, char **argv);
 int vd_cmd_plot(int argc, char **argv);
 
 /* ---- option parsing (opt.c) ---------------------------------------------- */

@@ -316,6 +316,18 @@ vd_status vd_model_check_step(const vd_model *m, double dt, vd_error *err)
         double k = p->tire[a].cz + sp->spring_rate + sp->bump_stop_rate +
                    2.0 * sp->anti_roll_bar / (t * t);
         double w = sqrt(k / sp->unsprung_mass);
+        /* the carrier's damping (damper + tire) is explicit too: a step of
+         * dt c/m above 2 overshoots and grows; 1 keeps the margin the
+         * stiffness check keeps (this sedan: 0.09) */
+        double c = fmax(sp->damper_bump, sp->damper_rebound) + p->tire[a].dz;
+        double dcm = dt * c / sp->unsprung_mass;
+        if (dcm > 1.0)
+            return vd_error_set(err, VD_ERR_DIVERGED, NULL, 0, 0,
+                                "t=0 s: suspension: the %s carrier's damping (damper + tire, "
+                                "%.4g N*s/m on %.4g kg) is unstable at dt = %.4g ms (dt*c/m = "
+                                "%.2f > 1); it needs dt <= %.3g ms",
+                                a ? "rear" : "front", c, sp->unsprung_mass, dt * 1e3, dcm,
+                                1e3 * sp->unsprung_mass / c);
         if (dt * w > 1.0)
             return vd_error_set(err, VD_ERR_DIVERGED, NULL, 0, 0,
                                 "t=0 s: suspension: the %s wheel-hop mode (%.0f Hz, tire + spring + "

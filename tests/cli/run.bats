@@ -293,3 +293,14 @@ PY
     [ "$status" -eq 0 ]
     [ ! -e "$c" ]
 }
+
+@test "damping too strong for the step: exit 3 before the run, with the step it needs" {
+    run "$VDTEST" run "$SRC/scenarios/step-steer-80.yaml" --set vehicle.tires.front.dz=1e5 -o "$BATS_TEST_TMPDIR/dz"
+    [ "$status" -eq 3 ]
+    # 1e5 + 3600 N*s/m on 45 kg: dt c/m = 2.3 at 1 ms; dt <= 45/103600 s = 0.434 ms
+    [[ "$output" == *"front carrier's damping"*"dt*c/m = 2.30 > 1"*"needs dt <= 0.434 ms"* ]]
+    [ ! -e "$BATS_TEST_TMPDIR/dz/trace.csv.gz" ]
+    # at the step it names, the same car runs
+    run "$VDTEST" run "$SRC/scenarios/step-steer-80.yaml" --set vehicle.tires.front.dz=1e5 --dt 0.4ms -o "$BATS_TEST_TMPDIR/dz"
+    [ "$status" -eq 0 ] || [ "$status" -eq 1 ]
+}

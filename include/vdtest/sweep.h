@@ -1,0 +1,255 @@
+/* vdtest — parameter sweeps: a base scenario run over a grid of --set values.
+ *
+ * A sweep file (YAML, strict like every input) names the base scenario and
+ * the axes: each axis is a --set path with its values (a list as written,
+ * {from, to, step} or {from, to, count}). The grid axes make a Cartesian
+ * product in file order, the first axis slowest (row-major); each zip group
+ * (axes of equal length that advance together) is one more dimension after
+ * the grid axes. A point is a row-major index into that product (its id);
+ * its values are the --set options of one run.
+ *
+ *   grid.c      sweep file -> axes and values; ids -> values; shards
+ *   inputs.c    up-front validation of every axis against the base scenario
+ *   manifest.c  the sweep's identity (and its hash), manifest.json
+ *   point.c     running one point in-process, the point files, results.csv
+ *   pool.c      worker processes, dispatch, progress, SIGINT/SIGTERM */
+#ifndef VDTEST_SWEEP_H
+#define VDTEST_SWEEP_H
+
+#include <stddef.h>
+
+#include "vdtest/config.h"
+#include "vdtest/sim.h"
+#include "vdtest/status.h"
+
+#define VD_SWEEP_MAX_AXES 32
+#define VD_SWEEP_MAX_POINTS 1000000LL /* ids print as 6 digits: points/NNNNNN.json */
+
+/* One swept path. */
+typedef struct vd_sweep_axis {
+    char *path;      /* --set path, "vehicle.cg_height" */
+    int n;           /* number of values */
+    char **values;   /* --set values as text ("0.67", "45 km/h") */
+    int dim;         /* the product dimension (a zip group's axes share one) */
+    int line, col;   /* the axis' key in the sweep file */
+    int first_line, first_col; /* where its first value is written */
+    int last_line, last_col;   /* ... and its last (the `to` of a range) */
+} vd_sweep_axis;
+
+typedef struct vd_sweep {
+    char *path;         /* the sweep file as given */
+    char *name;         /* `name:` */
+    char *scenario;     /* `scenario:` resolved against the sweep file's directory */
+    int scenario_line, scenario_col;
+    char sha256[65];    /* of the sweep file's bytes */
+    int n_axes;
+    vd_sweep_axis axes[VD_SWEEP_MAX_AXES]; /* grid axes, then the zip groups' */
+    int n_dims;
+    int dim_len[VD_SWEEP_MAX_AXES];        /* values per dimension, slowest first */
+    long long n_points;                    /* product of dim_len */
+} vd_sweep;
+
+/* Parse sweep text (path for messages and to resolve the scenario). Every
+ * problem is an error "PATH:LINE:COL: message" in errs (VD_ERR_INPUT);
+ * VD_ERR_INTERNAL when memory ran out. On error *sw is empty. */
+vd_status vd_sweep_parse(const char *text, size_t len, const char *path, vd_sweep *sw,
+                         vd_errlist *errs);
+/* Read the file (at most 1 MiB) and parse it; sets sw->sha256. */
+vd_status vd_sweep_load(const char *path, vd_sweep *sw, vd_errlist *errs);
+void vd_sweep_free(vd_sweep *sw);
+
+/* Index of point id along each dimension (idx[n_dims]). */
+void vd_sweep_point_index(const vd_sweep *sw, long long id, int *idx);
+/* The value of every axis at point id (vals[n_axes], pointers into sw). */
+void vd_sweep_point_values(const vd_sweep *sw, long long id, const char **vals);
+
+/* Load the base scenario with the first point's and the last point's
+ * values (plus the extra --set options) through vd_config_load: a wrong
+ * path or value is an error at the sweep file's line that gives it. An
+ * axis that repeats or conflicts with an extra --set is an error too.
+ * VD_OK or VD_ERR_INPUT with errs. */
+vd_status vd_sweep_check_inputs(const vd_sweep *sw, const vd_override *extra, int n_extra,
+                                vd_errlist *errs);
+
+/* "I/N", 1-based I of N (1 <= I <= N <= 1000000). 0 or -1. */
+int vd_sweep_parse_shard(const char *text, int *index, int *count);
+/* The contiguous id range [*first, *end) of shard index (1-based) of count:
+ * floor(P (I-1) / N) up to floor(P I / N). Sizes differ by at most one. */
+void vd_sweep_shard_range(long long n_points, int index, int count, long long *first,
+                          long long *end);
+
+/* A range value: v rounded to `decimals` places (0..17), trailing zeros
+ * and a trailing point dropped, "-0" -> "0" ("0.95", "45", "-1.5"). Returns
+ * the length, or -1 when it does not fit. */
+int vd_sweep_format_number(char *buf, size_t n, double v, int decimals);
+
+/* ---- the sweep's identity (manifest.c) --------------------------------------- */
+
+/* What identifies a sweep: the sweep file's and the base inputs' SHA-256,
+ * the build, the extra --set options, every axis and value, the point
+ * count. Equal for every shard of one sweep; its SHA-256 is the manifest
+ * hash that every point file carries. */
+typedef struct vd_sweep_ident {
+    const vd_sweep *sw;
+    const char *scenario_sha256;
+    const char *vehicle_path;
+    const char *vehicle_sha256;
+    const char *const *sets; /* extra "PATH=VALUE" options */
+    int n_sets;
+    const char *version, *git_hash; /* the build that ran it; NULL: this one */
+} vd_sweep_ident;
+
+/* The canonical identity JSON (malloc'd, NUL-terminated) and its hash. */
+vd_status vd_sweep_identity(const vd_sweep_ident *id, char **json, size_t *len,
+                            char hash[65]);
+
+/* DIR/manifest.json: {"manifest_hash", "identity": {...}, "sweep": {path,
+ * sha256}, "scenario": {path, sha256}, "vehicle": {...}, "shard": {index,
+ * count, first, end}, "merged_from": [...]}; written atomically. */
+typedef struct vd_sweep_shard {
+    int index, count;     /* 1-based */
+    long long first, end; /* id range [first, end) */
+} vd_sweep_shard;
+
+vd_status vd_sweep_write_manifest(const char *dir, const vd_sweep_ident *id,
+                                  const vd_sweep_shard *shard, const char *const *merged_from,
+                                  int n_merged, vd_error *err);
+
+/* A manifest read back (for --resume and merge). */
+typedef struct vd_sweep_manifest {
+    char hash[65];
+    char sweep_sha256[65];
+    char scenario_sha256[65];
+    char vehicle_sha256[65];
+    char version[64];
+    char git_hash[64];
+    char name[256];
+    char *sweep_path, *scenario_path, *vehicle_path;
+    int n_sets;
+    char **sets;        /* the extra --set options, "PATH=VALUE" */
+    long long n_points;
+    vd_sweep_shard shard;
+    int n_axes, n_dims;
+    char **axis_paths;  /* n_axes */
+    int *axis_n;        /* values per axis */
+    int *axis_dim;      /* the product dimension of each axis */
+    char ***axis_values;
+} vd_sweep_manifest;
+
+/* Read DIR/manifest.json; errors "DIR/manifest.json: ..." (VD_ERR_INPUT). */
+vd_status vd_sweep_read_manifest(const char *dir, vd_sweep_manifest *m, vd_error *err);
+void vd_sweep_manifest_free(vd_sweep_manifest *m);
+/* A sweep rebuilt from a manifest (for merge: its identity is written again). */
+vd_status vd_sweep_from_manifest(const vd_sweep_manifest *m, vd_sweep *sw);
+/* The value of axis a at point id, from a manifest's axes. */
+const char *vd_sweep_manifest_value(const vd_sweep_manifest *m, int a, long long id);
+
+/* ---- points and the table (point.c) ------------------------------------------- */
+
+/* Runs points in-process (one per worker process). */
+typedef struct vd_sweep_runner {
+    /* set by the caller */
+    const vd_sweep *sw;
+    const char *dir;            /* the sweep's output directory */
+    const char *hash;           /* the manifest hash */
+    const vd_override *sets;    /* the extra --set options, for every point */
+    const char *const *set_texts; /* ... as "PATH=VALUE" */
+    int n_sets;
+    int traces;                 /* also DIR/points/NNNNNN/{trace, summary.json} */
+    const char *scenario_sha256;
+    const char *vehicle_path, *vehicle_sha256; /* the base scenario's vehicle */
+    /* scratch, vd_sweep_runner_init */
+    vd_scenario *sc;
+    vd_vehicle_params *veh;
+    vd_result *res;
+    vd_errlist *errs;
+    vd_override *ov;
+    const char **ov_text;
+    char **ov_buf;
+} vd_sweep_runner;
+
+vd_status vd_sweep_runner_init(vd_sweep_runner *r);
+void vd_sweep_runner_free(vd_sweep_runner *r);
+/* Run point id and write its file(s). VD_OK: the point has a result
+ * (*verdict 0 pass, 1 fail, 2 error: inputs that do not load, a divergence);
+ * else no result was written (err says why). */
+vd_status vd_sweep_run_point(vd_sweep_runner *r, long long id, int *verdict, vd_error *err);
+
+/* ---- worker processes (pool.c) -------------------------------------------------- */
+
+typedef struct vd_sweep_exec {
+    vd_sweep_runner *runner;
+    const vd_sweep_manifest *m; /* for --resume's checks */
+    long long first, end;       /* the ids to run */
+    int jobs;                   /* worker processes */
+    int resume;                 /* skip points whose file is complete */
+    int progress;               /* draw a progress bar on stderr */
+    int lock_fd;                /* the master's lock on DIR, closed in the workers (-1: none) */
+} vd_sweep_exec;
+
+typedef struct vd_sweep_stats {
+    long long ran, skipped;     /* points run now, points found complete */
+    long long pass, fail, error; /* verdicts of the points run now */
+    long long lost;             /* points without a result (a worker died, a write failed) */
+    long long first_lost;
+    char lost_reason[512];
+    int signal;                 /* SIGINT/SIGTERM that stopped the sweep, or 0 */
+    double wall_s;
+    double cpu_s;               /* simulation CPU time of the points run now */
+} vd_sweep_stats;
+
+/* Fork x->jobs workers, hand them the ids of [first, end) one at a time
+ * (lowest first), collect their results. SIGINT/SIGTERM stop the
+ * dispatch, kill the workers and remove their unfinished files;
+ * stats->signal tells. VD_OK unless the workers could not be started. */
+vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *stats, vd_error *err);
+
+/* Remove "NAME.tmp.PID" files under DIR/points whose writer is gone. */
+void vd_sweep_clean_tmp(const char *dir);
+
+/* "DIR/points/NNNNNN.json" into buf; -1 when it does not fit. */
+int vd_sweep_point_path(char *buf, size_t n, const char *dir, long long id);
+
+/* One parsed point file. */
+typedef struct vd_sweep_point {
+    long long id;
+    char verdict[8];   /* "pass", "fail", "error" */
+    char *reason;
+    int n_kpis;
+    int *kpi;          /* index into the table's KPI names */
+    double *value;     /* NaN for null */
+    int has_trace;
+} vd_sweep_point;
+
+/* The results table being built: KPI names in order of first appearance. */
+typedef struct vd_sweep_table {
+    const vd_sweep_manifest *m;
+    long long first, end;
+    vd_sweep_point *pts; /* end - first */
+    int n_names, cap_names;
+    char **names;
+} vd_sweep_table;
+
+/* Read point file `path` into *pt (names interned into t). Checks the id,
+ * the manifest hash and the values against the manifest; a missing,
+ * truncated or foreign file is an error (VD_ERR_INPUT, message in err).
+ * need_trace: also require its trace (--traces). */
+vd_status vd_sweep_read_point(vd_sweep_table *t, const char *path, long long id,
+                              int need_trace, vd_sweep_point *pt, vd_error *err);
+/* Is the point file complete and of this sweep? (--resume) */
+int vd_sweep_point_done(const vd_sweep_manifest *m, const char *dir, long long id,
+                        int need_trace);
+
+void vd_sweep_table_init(vd_sweep_table *t, const vd_sweep_manifest *m, long long first,
+                         long long end);
+void vd_sweep_table_free(vd_sweep_table *t);
+/* Write the table as CSV text: header "point,<axis paths>,verdict,reason,
+ * <KPI names>", one row per point in id order; KPIs in the shortest form
+ * that reads back to the same double, empty for null; fields quoted as
+ * RFC 4180 asks. Returns malloc'd text or NULL (out of memory). */
+char *vd_sweep_table_csv(const vd_sweep_table *t, size_t *len);
+
+/* Copy a point file (tmp + fsync + rename). */
+vd_status vd_sweep_copy_file(const char *from, const char *to, vd_error *err);
+
+#endif

@@ -1,0 +1,786 @@
+/* vdtest — sweeps: the sweep file, its axes and values, point ids, shards.
+ *
+ * The file is parsed with the configuration loader's libyaml tree (FILE:LINE:COL
+ * positions, duplicate keys, bounds against hostile YAML) and checked strictly
+ * here: unknown keys with a "did you mean", wrong types, empty axes, ranges
+ * that do not make sense, zip groups of unequal length, too many points.
+ *
+ * Range values are computed as from + i*step (or from + i*(to-from)/(count-1))
+ * and printed rounded to the decimals the range is written with, so
+ * 0.55 + 40*0.01 = 0.9500000000000001 prints "0.95". */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "../config/cfg.h"
+#include "vdtest/io.h"
+#include "vdtest/sweep.h"
+
+typedef struct gload {
+    cfg_errs errs;
+    int fi;
+    vd_sweep *sw;
+} gload;
+
+static void gerr(gload *L, const cfg_node *n, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static void gerr(gload *L, const cfg_node *n, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    cfg_errs_vadd(&L->errs, L->fi, n ? n->line : 0, n ? n->col : 0, fmt, ap);
+    va_end(ap);
+}
+
+static char *xstrdup(gload *L, const char *s)
+{
+    size_t n = strlen(s);
+    char *d = malloc(n + 1);
+    if (!d) {
+        L->errs.oom = 1;
+        return NULL;
+    }
+    memcpy(d, s, n + 1);
+    return d;
+}
+
+static const char *const top_keys[] = {"name", "description", "scenario", "grid", "zip"};
+static const char *const range_keys[] = {"from", "to", "step", "count"};
+
+static void unknown_key(gload *L, const cfg_node *key, const char *where,
+                        const char *const *valid, int nvalid)
+{
+    char list[128] = "";
+    for (int i = 0; i < nvalid; i++) {
+        size_t l = strlen(list);
+        snprintf(list + l, sizeof list - l, "%s%s", i ? ", " : "", valid[i]);
+    }
+    if (key->kind != CFG_SCALAR) {
+        gerr(L, key, "%s: a key must be a plain name (valid keys: %s)", where, list);
+        return;
+    }
+    const char *s = cfg_suggest(key->text, valid, nvalid);
+    if (s)
+        gerr(L, key, "unknown key '%.80s' in %s (did you mean '%s'?)", key->text, where, s);
+    else
+        gerr(L, key, "unknown key '%.80s' in %s (valid keys: %s)", key->text, where, list);
+}
+
+/* A non-empty text scalar without NUL bytes. */
+static int text_scalar(gload *L, const cfg_node *n, const char *where, const char **out)
+{
+    char what[96];
+    cfg_node_describe(n, what, sizeof what);
+    if (!n || n->kind != CFG_SCALAR || cfg_scalar_is_null(n) || n->len == 0) {
+        gerr(L, n, "%s: expected text, found %s", where, what);
+        return -1;
+    }
+    if (strlen(n->text) != n->len) {
+        gerr(L, n, "%s: a NUL byte in the text", where);
+        return -1;
+    }
+    *out = n->text;
+    return 0;
+}
+
+/* ---- numbers of a range -------------------------------------------------------- */
+
+/* A number with an optional unit: "0.55", "45 km/h", "1e-3", "-2.5deg". */
+typedef struct rnum {
+    double v;
+    int decimals;   /* digits after the point minus the exponent (>= 0) */
+    char unit[48];  /* the suffix as written, "" without one */
+    int space;      /* a blank between the number and the unit */
+} rnum;
+
+static int scan_number(const char *s, rnum *r)
+{
+    const char *p = s;
+    if (*p == '+' || *p == '-')
+        p++;
+    int digits = 0, frac = 0;
+    while (*p >= '0' && *p <= '9')
+        p++, digits++;
+    if (*p == '.') {
+        p++;
+        while (*p >= '0' && *p <= '9')
+            p++, frac++;
+    }
+    if (digits + frac == 0)
+        return -1;
+    long ex = 0;
+    if (*p == 'e' || *p == 'E') {
+        const char *q = p + 1;
+        int neg = 0;
+        if (*q == '+' || *q == '-')
+            neg = *q++ == '-';
+        if (*q >= '0' && *q <= '9') {
+            while (*q >= '0' && *q <= '9') {
+                if (ex < 10000)
+                    ex = ex * 10 + (*q - '0');
+                q++;
+            }
+            if (neg)
+                ex = -ex;
+            p = q;
+        }
+    }
+    char num[128];
+    size_t nl = (size_t)(p - s);
+    if (nl >= sizeof num)
+        return -1;
+    memcpy(num, s, nl);
+    num[nl] = '\0';
+    errno = 0;
+    char *end;
+    r->v = strtod(num, &end);
+    if (*end != '\0' || !isfinite(r->v))
+        return -1;
+    long d = frac - ex;
+    r->decimals = d < 0 ? 0 : d > 17 ? 17 : (int)d;
+    r->space = 0;
+    while (*p == ' ' || *p == '\t') {
+        p++;
+        r->space = 1;
+    }
+    size_t ul = strlen(p);
+    while (ul > 0 && (p[ul - 1] == ' ' || p[ul - 1] == '\t'))
+        ul--;
+    if (ul >= sizeof r->unit)
+        return -1;
+    memcpy(r->unit, p, ul);
+    r->unit[ul] = '\0';
+    if (ul == 0)
+        r->space = 0;
+    return 0;
+}
+
+static int read_rnum(gload *L, const cfg_node *n, const char *where, rnum *r)
+{
+    char what[96];
+    cfg_node_describe(n, what, sizeof what);
+    if (!n || n->kind != CFG_SCALAR || cfg_scalar_is_null(n) || strlen(n->text) != n->len) {
+        gerr(L, n, "%s: expected a number (a unit allowed, e.g. 45 km/h), found %s", where,
+             what);
+        return -1;
+    }
+    if (n->quoted) {
+        gerr(L, n, "%s: expected a number, found %s (write numbers without quotes)", where,
+             what);
+        return -1;
+    }
+    if (scan_number(n->text, r) != 0) {
+        gerr(L, n, "%s: expected a number (a unit allowed, e.g. 45 km/h), found %s", where,
+             what);
+        return -1;
+    }
+    return 0;
+}
+
+int vd_sweep_format_number(char *buf, size_t n, double v, int decimals)
+{
+    if (decimals < 0)
+        decimals = 0;
+    if (decimals > 17)
+        decimals = 17;
+    if (!isfinite(v))
+        return -1;
+    int k = snprintf(buf, n, "%.*f", decimals, v);
+    if (k < 0 || (size_t)k >= n)
+        return -1;
+    /* a non-C LC_NUMERIC could have written a decimal comma */
+    for (char *c = buf; *c; c++)
+        if (*c == ',')
+            *c = '.';
+    if (strchr(buf, '.')) {
+        while (k > 0 && buf[k - 1] == '0')
+            buf[--k] = '\0';
+        if (k > 0 && buf[k - 1] == '.')
+            buf[--k] = '\0';
+    }
+    if (strcmp(buf, "-0") == 0) {
+        buf[0] = '0';
+        buf[1] = '\0';
+        k = 1;
+    }
+    return k;
+}
+
+/* Does the spacing have a representation with d decimals (to 3e-14 of
+ * itself: (to - from) / (count - 1) carries a few ulps of rounding)? */
+static int fits_decimals(double step, int d)
+{
+    double p = pow(10.0, d);
+    return fabs(step - floor(step * p + 0.5) / p) <= 3e-14 * fabs(step);
+}
+
+/* ---- one axis ----------------------------------------------------------------- */
+
+static int add_value(gload *L, vd_sweep_axis *a, int *cap, const char *text)
+{
+    if (a->n == *cap) {
+        int nc = *cap ? 2 * *cap : 16;
+        char **nv = realloc(a->values, (size_t)nc * sizeof *nv);
+        if (!nv) {
+            L->errs.oom = 1;
+            return -1;
+        }
+        a->values = nv;
+        *cap = nc;
+    }
+    char *d = xstrdup(L, text);
+    if (!d)
+        return -1;
+    a->values[a->n++] = d;
+    return 0;
+}
+
+/* {from, to, step} or {from, to, count} */
+static int read_range(gload *L, vd_sweep_axis *a, const cfg_node *map)
+{
+    const cfg_node *nodes[4] = {NULL, NULL, NULL, NULL};
+    int bad = 0;
+    for (int i = 0; i < map->n; i++) {
+        const cfg_entry *e = &map->e[i];
+        if (e->dup)
+            continue;
+        int k = -1;
+        for (int j = 0; j < 4; j++)
+            if (cfg_scalar_is(e->key, range_keys[j]))
+                k = j;
+        if (k < 0) {
+            char where[200];
+            snprintf(where, sizeof where, "the range of %.120s", a->path);
+            unknown_key(L, e->key, where, range_keys, 4);
+            bad = 1;
+            continue;
+        }
+        nodes[k] = e->val;
+    }
+    if (bad)
+        return -1;
+    if (!nodes[0] || !nodes[1]) {
+        gerr(L, map, "%s: a range needs from and to (and step or count)%s", a->path,
+             !nodes[0] && !nodes[1] ? "" : !nodes[0] ? "; from is missing" : "; to is missing");
+        return -1;
+    }
+    if (!nodes[2] == !nodes[3]) {
+        gerr(L, map, "%s: a range takes %s", a->path,
+             nodes[2] ? "step or count, not both" : "a step or a count");
+        return -1;
+    }
+    char w[200];
+    rnum from, to, step = {0};
+    snprintf(w, sizeof w, "%.120s.from", a->path);
+    int r = read_rnum(L, nodes[0], w, &from);
+    snprintf(w, sizeof w, "%.120s.to", a->path);
+    r |= read_rnum(L, nodes[1], w, &to);
+    if (r != 0)
+        return -1;
+    if (strcmp(from.unit, to.unit) != 0) {
+        gerr(L, nodes[1], "%s: from and to are written in different units ('%s', '%s'); "
+             "give both (and the step) in one unit", a->path, from.unit, to.unit);
+        return -1;
+    }
+    a->first_line = nodes[0]->line;
+    a->first_col = nodes[0]->col;
+    a->last_line = nodes[1]->line;
+    a->last_col = nodes[1]->col;
+    long long count;
+    double inc;
+    int decimals;
+    if (nodes[2]) {
+        snprintf(w, sizeof w, "%.120s.step", a->path);
+        if (read_rnum(L, nodes[2], w, &step) != 0)
+            return -1;
+        if (strcmp(step.unit, from.unit) != 0) {
+            gerr(L, nodes[2], "%s: the step is written in another unit than from and to "
+                 "('%s', '%s')", a->path, step.unit, from.unit);
+            return -1;
+        }
+        if (step.v == 0) {
+            gerr(L, nodes[2], "%s.step: must not be 0", a->path);
+            return -1;
+        }
+        if ((to.v - from.v) * step.v < 0) {
+            gerr(L, nodes[2], "%s.step: %s goes away from to (from %g, to %g); use %s%s",
+                 a->path, step.v > 0 ? "a positive step" : "a negative step", from.v, to.v,
+                 step.v > 0 ? "-" : "", nodes[2]->text[0] == '-' ? nodes[2]->text + 1
+                                                                 : nodes[2]->text);
+            return -1;
+        }
+        double k = (to.v - from.v) / step.v;
+        if (!(k < (double)VD_SWEEP_MAX_POINTS)) {
+            gerr(L, nodes[2], "%s: more than %lld values", a->path, VD_SWEEP_MAX_POINTS);
+            return -1;
+        }
+        /* inclusive: the last value is the last from + i*step not beyond to
+         * (1e-9 absorbs the rounding of (to-from)/step) */
+        count = (long long)floor(k + 1e-9 * (k > 1 ? k : 1)) + 1;
+        inc = step.v;
+        decimals = from.decimals > step.decimals ? from.decimals : step.decimals;
+    } else {
+        const cfg_node *c = nodes[3];
+        snprintf(w, sizeof w, "%.120s.count", a->path);
+        char what[96];
+        cfg_node_describe(c, what, sizeof what);
+        char *end = NULL;
+        long long v = -1;
+        if (c && c->kind == CFG_SCALAR && !c->quoted && c->len > 0 &&
+            strlen(c->text) == c->len && c->text[0] >= '0' && c->text[0] <= '9') {
+            errno = 0;
+            v = strtoll(c->text, &end, 10);
+            if (errno || *end)
+                v = -1;
+        }
+        if (v < 1) {
+            gerr(L, c, "%s: expected a whole number >= 1, found %s", w, what);
+            return -1;
+        }
+        if (v > VD_SWEEP_MAX_POINTS) {
+            gerr(L, c, "%s: more than %lld values", w, VD_SWEEP_MAX_POINTS);
+            return -1;
+        }
+        if (v == 1 && from.v != to.v) {
+            gerr(L, c, "%s: a count of 1 needs from == to", w);
+            return -1;
+        }
+        count = v;
+        inc = count > 1 ? (to.v - from.v) / (double)(count - 1) : 0;
+        /* the decimals the bounds are written with, more when the spacing
+         * needs them; -1: print 15 significant digits */
+        decimals = from.decimals > to.decimals ? from.decimals : to.decimals;
+        while (decimals <= 15 && !fits_decimals(inc, decimals))
+            decimals++;
+        if (decimals > 15)
+            decimals = -1;
+    }
+    int cap = 0;
+    for (long long i = 0; i < count; i++) {
+        double v = from.v + (double)i * inc;
+        if (nodes[3] && i == count - 1)
+            v = to.v;
+        char num[400], text[512];
+        int k;
+        if (decimals >= 0) {
+            k = vd_sweep_format_number(num, sizeof num, v, decimals);
+        } else {
+            k = snprintf(num, sizeof num, "%.15g", v);
+            for (char *cc = num; *cc; cc++)
+                if (*cc == ',')
+                    *cc = '.';
+        }
+        if (k < 0) {
+            gerr(L, map, "%s: value %lld cannot be printed", a->path, i);
+            return -1;
+        }
+        snprintf(text, sizeof text, "%s%s%s", num, from.space ? " " : "", from.unit);
+        if (add_value(L, a, &cap, text) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+/* An axis: a list of values or a range mapping. */
+static int read_axis(gload *L, vd_sweep_axis *a, const cfg_node *key, const cfg_node *val)
+{
+    a->line = key->line;
+    a->col = key->col;
+    char what[96];
+    cfg_node_describe(val, what, sizeof what);
+    if (val && val->kind == CFG_MAP)
+        return read_range(L, a, val);
+    if (!val || val->kind != CFG_SEQ) {
+        gerr(L, val ? val : key,
+             "%s: expected a list of values or a range {from, to, step} / {from, to, count}, "
+             "found %s",
+             a->path, what);
+        return -1;
+    }
+    if (val->n == 0) {
+        gerr(L, val, "%s: an empty list (an axis needs at least one value)", a->path);
+        return -1;
+    }
+    if (val->n > VD_SWEEP_MAX_POINTS) {
+        gerr(L, val, "%s: more than %lld values", a->path, VD_SWEEP_MAX_POINTS);
+        return -1;
+    }
+    int cap = 0, bad = 0;
+    for (int i = 0; i < val->n; i++) {
+        const cfg_node *it = val->e[i].val;
+        char w[200];
+        snprintf(w, sizeof w, "%.120s[%d]", a->path, i);
+        const char *t;
+        if (it && it->kind != CFG_SCALAR) {
+            char iw[96];
+            cfg_node_describe(it, iw, sizeof iw);
+            gerr(L, it, "%s: expected a value as it would follow --set %s=, found %s "
+                 "(quote a YAML list or mapping to pass it as text)", w, a->path, iw);
+            bad = 1;
+            continue;
+        }
+        if (text_scalar(L, it, w, &t) != 0) {
+            bad = 1;
+            continue;
+        }
+        if (add_value(L, a, &cap, t) != 0)
+            return -1;
+    }
+    if (bad)
+        return -1;
+    const cfg_node *f = val->e[0].val, *l = val->e[val->n - 1].val;
+    a->first_line = f->line;
+    a->first_col = f->col;
+    a->last_line = l->line;
+    a->last_col = l->col;
+    return 0;
+}
+
+/* The key of an axis: a --set path. */
+static int axis_key(gload *L, const cfg_node *key, const char **path)
+{
+    if (key->kind != CFG_SCALAR || key->len == 0 || strlen(key->text) != key->len) {
+        gerr(L, key, "an axis is named by a parameter path (e.g. vehicle.cg_height)");
+        return -1;
+    }
+    if (strchr(key->text, '=') || strchr(key->text, ' ')) {
+        gerr(L, key, "'%.80s' is not a parameter path (names joined by '.', e.g. "
+             "vehicle.cg_height; the values go after the colon)", key->text);
+        return -1;
+    }
+    vd_sweep *sw = L->sw;
+    for (int i = 0; i < sw->n_axes; i++)
+        if (strcmp(sw->axes[i].path, key->text) == 0) {
+            gerr(L, key, "%.120s is swept twice (first at line %d)", key->text,
+                 sw->axes[i].line);
+            return -1;
+        }
+    if (sw->n_axes >= VD_SWEEP_MAX_AXES) {
+        gerr(L, key, "more than %d axes", VD_SWEEP_MAX_AXES);
+        return -1;
+    }
+    *path = key->text;
+    return 0;
+}
+
+/* The product's size so far times n, bounded. */
+static int grow_points(gload *L, const cfg_node *at, int n)
+{
+    vd_sweep *sw = L->sw;
+    if (sw->n_points * (long long)n > VD_SWEEP_MAX_POINTS) {
+        gerr(L, at, "the sweep has more than %lld points (%lld so far times %d)",
+             VD_SWEEP_MAX_POINTS, sw->n_points, n);
+        sw->n_points = VD_SWEEP_MAX_POINTS + 1;
+        return -1;
+    }
+    sw->n_points *= n;
+    return 0;
+}
+
+static void read_grid(gload *L, const cfg_node *map)
+{
+    vd_sweep *sw = L->sw;
+    if (!map || map->kind != CFG_MAP) {
+        char what[96];
+        cfg_node_describe(map, what, sizeof what);
+        gerr(L, map, "grid: expected a mapping of parameter paths to values, found %s", what);
+        return;
+    }
+    for (int i = 0; i < map->n; i++) {
+        const cfg_entry *e = &map->e[i];
+        if (e->dup)
+            continue;
+        const char *path;
+        if (axis_key(L, e->key, &path) != 0)
+            continue;
+        vd_sweep_axis *a = &sw->axes[sw->n_axes];
+        memset(a, 0, sizeof *a);
+        if (!(a->path = xstrdup(L, path)))
+            return;
+        sw->n_axes++;
+        if (read_axis(L, a, e->key, e->val) != 0)
+            continue;
+        a->dim = sw->n_dims;
+        sw->dim_len[sw->n_dims++] = a->n;
+        grow_points(L, e->key, a->n);
+    }
+}
+
+static void read_zip(gload *L, const cfg_node *seq)
+{
+    vd_sweep *sw = L->sw;
+    if (!seq || seq->kind != CFG_SEQ) {
+        char what[96];
+        cfg_node_describe(seq, what, sizeof what);
+        gerr(L, seq,
+             "zip: expected a list of groups ({path: [values], path: [values]}), found %s",
+             what);
+        return;
+    }
+    for (int g = 0; g < seq->n; g++) {
+        const cfg_node *map = seq->e[g].val;
+        if (!map || map->kind != CFG_MAP || map->n == 0) {
+            char what[96];
+            cfg_node_describe(map, what, sizeof what);
+            gerr(L, map, "zip[%d]: expected a mapping of parameter paths to values (axes "
+                 "that advance together), found %s", g, what);
+            continue;
+        }
+        int first = sw->n_axes, ok = 1;
+        for (int i = 0; i < map->n; i++) {
+            const cfg_entry *e = &map->e[i];
+            if (e->dup)
+                continue;
+            const char *path;
+            if (axis_key(L, e->key, &path) != 0) {
+                ok = 0;
+                continue;
+            }
+            vd_sweep_axis *a = &sw->axes[sw->n_axes];
+            memset(a, 0, sizeof *a);
+            if (!(a->path = xstrdup(L, path)))
+                return;
+            sw->n_axes++;
+            if (read_axis(L, a, e->key, e->val) != 0)
+                ok = 0;
+        }
+        if (!ok || sw->n_axes == first)
+            continue;
+        int n = sw->axes[first].n;
+        for (int k = first + 1; k < sw->n_axes; k++)
+            if (sw->axes[k].n != n) {
+                gerr(L, map, "zip[%d]: %s has %d value%s, %s %d: the axes of a zip group "
+                     "advance together and need equally many values", g,
+                     sw->axes[first].path, n, n == 1 ? "" : "s", sw->axes[k].path,
+                     sw->axes[k].n);
+                ok = 0;
+                break;
+            }
+        if (!ok)
+            continue;
+        for (int k = first; k < sw->n_axes; k++)
+            sw->axes[k].dim = sw->n_dims;
+        sw->dim_len[sw->n_dims++] = n;
+        grow_points(L, map, n);
+    }
+}
+
+void vd_sweep_free(vd_sweep *sw)
+{
+    if (!sw)
+        return;
+    for (int i = 0; i < sw->n_axes; i++) {
+        for (int k = 0; k < sw->axes[i].n; k++)
+            free(sw->axes[i].values[k]);
+        free(sw->axes[i].values);
+        free(sw->axes[i].path);
+    }
+    free(sw->path);
+    free(sw->name);
+    free(sw->scenario);
+    memset(sw, 0, sizeof *sw);
+}
+
+vd_status vd_sweep_parse(const char *text, size_t len, const char *path, vd_sweep *sw,
+                         vd_errlist *errs)
+{
+    memset(sw, 0, sizeof *sw);
+    memset(errs, 0, sizeof *errs);
+    gload L;
+    cfg_errs_init(&L.errs);
+    L.fi = cfg_errs_file(&L.errs, path, 0);
+    L.sw = sw;
+    sw->n_points = 1;
+    sw->path = xstrdup(&L, path);
+    cfg_tree tree = {0};
+    const cfg_node *scen = NULL, *name = NULL;
+    int have_axes_key = 0, unknown = 0;
+    if (cfg_tree_parse(text, len, &L.errs, L.fi, -1, &tree) == 0) {
+        const cfg_node *root = tree.root;
+        if (!root || cfg_scalar_is_null(root)) {
+            cfg_errs_add(&L.errs, L.fi, 0, 0,
+                         "empty document (expected a sweep: name, scenario, grid and/or zip)");
+        } else if (root->kind != CFG_MAP) {
+            char what[96];
+            cfg_node_describe(root, what, sizeof what);
+            gerr(&L, root, "a sweep file is a mapping with name, scenario, grid and/or zip; "
+                 "found %s", what);
+        } else {
+            for (int i = 0; i < root->n; i++) {
+                const cfg_entry *e = &root->e[i];
+                if (e->dup)
+                    continue;
+                if (cfg_scalar_is(e->key, "name")) {
+                    name = e->key;
+                    const char *t;
+                    if (text_scalar(&L, e->val, "name", &t) == 0)
+                        sw->name = xstrdup(&L, t);
+                } else if (cfg_scalar_is(e->key, "description")) {
+                    const char *t;
+                    text_scalar(&L, e->val, "description", &t);
+                } else if (cfg_scalar_is(e->key, "scenario")) {
+                    scen = e->key;
+                    const char *t;
+                    if (text_scalar(&L, e->val, "scenario", &t) == 0) {
+                        char res[4096];
+                        if (cfg_path_resolve(path, t, 0, res, sizeof res) != 0)
+                            gerr(&L, e->val, "scenario: path too long");
+                        else
+                            sw->scenario = xstrdup(&L, res);
+                        sw->scenario_line = e->val->line;
+                        sw->scenario_col = e->val->col;
+                    }
+                } else if (cfg_scalar_is(e->key, "grid")) {
+                    have_axes_key = 1;
+                    read_grid(&L, e->val);
+                } else if (cfg_scalar_is(e->key, "zip")) {
+                    have_axes_key = 1;
+                    read_zip(&L, e->val);
+                } else {
+                    unknown_key(&L, e->key, "the sweep file", top_keys, 5);
+                    unknown = 1;
+                }
+            }
+            /* a misspelt key is reported as unknown (with a "did you mean"),
+             * not again as missing */
+            if (!name && !unknown)
+                gerr(&L, root, "missing key 'name' (the sweep's name: out/sweeps/NAME)");
+            if (!scen && !unknown)
+                gerr(&L, root, "missing key 'scenario' (the base scenario, a path relative to "
+                     "the sweep file)");
+            if (!have_axes_key && !unknown)
+                gerr(&L, root, "missing key 'grid' (or 'zip'): nothing to sweep");
+            if (have_axes_key && sw->n_axes == 0 && L.errs.n == 0)
+                gerr(&L, root, "no axes: grid and zip are empty");
+        }
+    }
+    cfg_tree_free(&tree);
+    if (L.errs.n > 0 || L.errs.oom || L.errs.dropped) {
+        int oom = L.errs.oom && L.errs.n == 0;
+        cfg_errs_export(&L.errs, errs);
+        cfg_errs_free(&L.errs);
+        vd_sweep_free(sw);
+        return oom ? VD_ERR_INTERNAL : VD_ERR_INPUT;
+    }
+    cfg_errs_free(&L.errs);
+    vd_sha256_hex(text, len, sw->sha256);
+    return VD_OK;
+}
+
+vd_status vd_sweep_load(const char *path, vd_sweep *sw, vd_errlist *errs)
+{
+    memset(sw, 0, sizeof *sw);
+    memset(errs, 0, sizeof *errs);
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY);
+    struct stat st;
+    const char *why = NULL;
+    int en = 0;
+    if (fd < 0) {
+        en = errno;
+        why = "cannot open";
+    } else if (fstat(fd, &st) != 0) {
+        en = errno;
+        why = "cannot read";
+    } else if (S_ISDIR(st.st_mode)) {
+        en = EISDIR;
+        why = "cannot read";
+    }
+    char *buf = NULL;
+    size_t len = 0, cap = 0;
+    while (!why) {
+        if (len == cap) {
+            if (cap > (size_t)CFG_MAX_FILE_BYTES) {
+                why = "file too large";
+                break;
+            }
+            size_t nc = cap ? 2 * cap : 8192;
+            char *nb = realloc(buf, nc + 1);
+            if (!nb) {
+                en = ENOMEM;
+                why = "cannot read";
+                break;
+            }
+            buf = nb;
+            cap = nc;
+        }
+        ssize_t r = read(fd, buf + len, cap - len);
+        if (r < 0) {
+            if (errno == EINTR)
+                continue;
+            en = errno;
+            why = "cannot read";
+            break;
+        }
+        if (r == 0)
+            break;
+        len += (size_t)r;
+    }
+    if (fd >= 0)
+        close(fd);
+    if (!why && len > (size_t)CFG_MAX_FILE_BYTES)
+        why = "file too large";
+    if (why) {
+        free(buf);
+        errs->n = 1;
+        if (en)
+            vd_error_set(&errs->e[0], VD_ERR_INPUT, path, 0, 0, "%s: %s", why, strerror(en));
+        else
+            vd_error_set(&errs->e[0], VD_ERR_INPUT, path, 0, 0, "%s (at most %ld bytes)", why,
+                         CFG_MAX_FILE_BYTES);
+        return VD_ERR_INPUT;
+    }
+    vd_status s = vd_sweep_parse(buf ? buf : "", len, path, sw, errs);
+    free(buf);
+    return s;
+}
+
+/* ---- points and shards ------------------------------------------------------- */
+
+void vd_sweep_point_index(const vd_sweep *sw, long long id, int *idx)
+{
+    for (int d = sw->n_dims - 1; d >= 0; d--) {
+        idx[d] = (int)(id % sw->dim_len[d]);
+        id /= sw->dim_len[d];
+    }
+}
+
+void vd_sweep_point_values(const vd_sweep *sw, long long id, const char **vals)
+{
+    int idx[VD_SWEEP_MAX_AXES];
+    vd_sweep_point_index(sw, id, idx);
+    for (int a = 0; a < sw->n_axes; a++)
+        vals[a] = sw->axes[a].values[idx[sw->axes[a].dim]];
+}
+
+int vd_sweep_parse_shard(const char *text, int *index, int *count)
+{
+    const char *slash = strchr(text, '/');
+    if (!slash || slash == text || !slash[1])
+        return -1;
+    char *end;
+    errno = 0;
+    long i = strtol(text, &end, 10);
+    if (end != slash || errno || text[0] < '0' || text[0] > '9')
+        return -1;
+    long n = strtol(slash + 1, &end, 10);
+    if (*end || errno || slash[1] < '0' || slash[1] > '9')
+        return -1;
+    if (n < 1 || n > VD_SWEEP_MAX_POINTS || i < 1 || i > n)
+        return -1;
+    *index = (int)i;
+    *count = (int)n;
+    return 0;
+}
+
+void vd_sweep_shard_range(long long n_points, int index, int count, long long *first,
+                          long long *end)
+{
+    *first = n_points * (long long)(index - 1) / count;
+    *end = n_points * (long long)index / count;
+}

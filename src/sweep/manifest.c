@@ -1,0 +1,369 @@
+/* vdtest — sweeps: the sweep's identity, its hash, manifest.json.
+ *
+ * The identity is everything the results depend on and that every shard of
+ * one sweep shares: the sweep file's, the base scenario's and the vehicle's
+ * SHA-256, the vdtest version and commit, the extra --set options, every axis
+ * with its values, the point count. Paths are not part of it (shards may run
+ * on machines with other directory layouts); the shard is not either. The
+ * SHA-256 of the identity's JSON text is the manifest hash: every point file
+ * carries it, --resume and merge compare it. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "vdtest/golden.h"
+#include "vdtest/io.h"
+#include "vdtest/sweep.h"
+#include "vdtest/version.h"
+
+#define IDENT_FORMAT "vdtest-sweep-1"
+
+static void emit_identity(vd_json *j, const char *key, const vd_sweep_ident *id)
+{
+    const vd_sweep *sw = id->sw;
+    vd_json_begin_object(j, key);
+    vd_json_string(j, "format", IDENT_FORMAT);
+    vd_json_string(j, "name", sw->name);
+    vd_json_string(j, "sweep_sha256", sw->sha256);
+    vd_json_string(j, "scenario_sha256", id->scenario_sha256);
+    vd_json_string(j, "vehicle_sha256", id->vehicle_sha256);
+    vd_json_string(j, "vdtest_version", id->version ? id->version : vd_version());
+    vd_json_string(j, "git_hash", id->git_hash ? id->git_hash : vd_git_hash());
+    vd_json_begin_array(j, "overrides");
+    for (int i = 0; i < id->n_sets; i++)
+        vd_json_string(j, NULL, id->sets[i]);
+    vd_json_end_array(j);
+    vd_json_int(j, "points", sw->n_points);
+    vd_json_begin_array(j, "axes");
+    for (int a = 0; a < sw->n_axes; a++) {
+        const vd_sweep_axis *ax = &sw->axes[a];
+        vd_json_begin_object(j, NULL);
+        vd_json_string(j, "path", ax->path);
+        vd_json_int(j, "dim", ax->dim);
+        vd_json_begin_array(j, "values");
+        for (int k = 0; k < ax->n; k++)
+            vd_json_string(j, NULL, ax->values[k]);
+        vd_json_end_array(j);
+        vd_json_end_object(j);
+    }
+    vd_json_end_array(j);
+    vd_json_end_object(j);
+}
+
+vd_status vd_sweep_identity(const vd_sweep_ident *id, char **json, size_t *len, char hash[65])
+{
+    vd_json j;
+    vd_json_init(&j);
+    emit_identity(&j, NULL, id);
+    if (j.failed) {
+        vd_json_free(&j);
+        return VD_ERR_INTERNAL;
+    }
+    vd_sha256_hex(j.buf, j.len, hash);
+    if (json) {
+        *json = j.buf;
+        if (len)
+            *len = j.len;
+    } else {
+        vd_json_free(&j);
+    }
+    return VD_OK;
+}
+
+vd_status vd_sweep_write_manifest(const char *dir, const vd_sweep_ident *id,
+                                  const vd_sweep_shard *shard, const char *const *merged_from,
+                                  int n_merged, vd_error *err)
+{
+    char hash[65];
+    if (vd_sweep_identity(id, NULL, NULL, hash) != VD_OK)
+        return vd_error_set(err, VD_ERR_INTERNAL, dir, 0, 0, "out of memory");
+    char path[4096];
+    int k = snprintf(path, sizeof path, "%s/manifest.json", dir);
+    if (k < 0 || (size_t)k >= sizeof path)
+        return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "path too long");
+    vd_json j;
+    vd_json_init(&j);
+    vd_json_begin_object(&j, NULL);
+    vd_json_string(&j, "manifest_hash", hash);
+    vd_json_begin_object(&j, "sweep");
+    vd_json_string(&j, "path", id->sw->path);
+    vd_json_string(&j, "sha256", id->sw->sha256);
+    vd_json_end_object(&j);
+    vd_json_begin_object(&j, "scenario");
+    vd_json_string(&j, "path", id->sw->scenario);
+    vd_json_string(&j, "sha256", id->scenario_sha256);
+    vd_json_end_object(&j);
+    vd_json_begin_object(&j, "vehicle");
+    vd_json_string(&j, "path", id->vehicle_path);
+    vd_json_string(&j, "sha256", id->vehicle_sha256);
+    vd_json_end_object(&j);
+    vd_json_string(&j, "vdtest_version", vd_version());
+    vd_json_string(&j, "git_hash", vd_git_hash());
+    vd_json_string(&j, "compiler", vd_build_compiler());
+    vd_json_begin_object(&j, "shard");
+    vd_json_int(&j, "index", shard->index);
+    vd_json_int(&j, "count", shard->count);
+    vd_json_int(&j, "first", shard->first);
+    vd_json_int(&j, "end", shard->end);
+    vd_json_end_object(&j);
+    if (merged_from) {
+        vd_json_begin_array(&j, "merged_from");
+        for (int i = 0; i < n_merged; i++)
+            vd_json_string(&j, NULL, merged_from[i]);
+        vd_json_end_array(&j);
+    }
+    emit_identity(&j, "identity", id);
+    vd_json_end_object(&j);
+    vd_status st;
+    if (j.failed)
+        st = vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+    else
+        st = vd_write_file_atomic(path, j.buf, j.len, err);
+    vd_json_free(&j);
+    return st;
+}
+
+/* ---- reading ---------------------------------------------------------------- */
+
+void vd_sweep_manifest_free(vd_sweep_manifest *m)
+{
+    if (!m)
+        return;
+    for (int a = 0; a < m->n_axes; a++) {
+        if (m->axis_values && m->axis_values[a]) {
+            for (int k = 0; k < m->axis_n[a]; k++)
+                free(m->axis_values[a][k]);
+            free(m->axis_values[a]);
+        }
+        if (m->axis_paths)
+            free(m->axis_paths[a]);
+    }
+    free(m->axis_paths);
+    free(m->axis_n);
+    free(m->axis_values);
+    free(m->axis_dim);
+    for (int i = 0; i < m->n_sets; i++)
+        free(m->sets[i]);
+    free(m->sets);
+    free(m->sweep_path);
+    free(m->scenario_path);
+    free(m->vehicle_path);
+    memset(m, 0, sizeof *m);
+}
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s);
+    char *d = malloc(n + 1);
+    if (d)
+        memcpy(d, s, n + 1);
+    return d;
+}
+
+/* A string member copied into buf; -1 when absent, not a string or too long. */
+static int get_str(const vd_jvalue *o, const char *key, char *buf, size_t n)
+{
+    const vd_jvalue *v = vd_jget(o, key);
+    if (!v || v->kind != VD_JSTRING || v->len >= n || strlen(v->string) != v->len)
+        return -1;
+    memcpy(buf, v->string, v->len + 1);
+    return 0;
+}
+
+static int get_int(const vd_jvalue *o, const char *key, long long *out)
+{
+    const vd_jvalue *v = vd_jget(o, key);
+    if (!v || v->kind != VD_JNUMBER || v->number != (double)(long long)v->number)
+        return -1;
+    *out = (long long)v->number;
+    return 0;
+}
+
+vd_status vd_sweep_read_manifest(const char *dir, vd_sweep_manifest *m, vd_error *err)
+{
+    memset(m, 0, sizeof *m);
+    char path[4096];
+    int k = snprintf(path, sizeof path, "%s/manifest.json", dir);
+    if (k < 0 || (size_t)k >= sizeof path)
+        return vd_error_set(err, VD_ERR_INPUT, dir, 0, 0, "path too long");
+    vd_jvalue root;
+    vd_status st = vd_jparse_file(path, &root, err);
+    if (st != VD_OK)
+        return st == VD_ERR_INTERNAL ? st : VD_ERR_INPUT;
+    const char *bad = NULL;
+    const vd_jvalue *id = vd_jget(&root, "identity");
+    const vd_jvalue *sh = vd_jget(&root, "shard");
+    long long v;
+    if (get_str(&root, "manifest_hash", m->hash, sizeof m->hash) != 0)
+        bad = "manifest_hash";
+    else if (!id || id->kind != VD_JOBJECT)
+        bad = "identity";
+    else if (get_str(id, "sweep_sha256", m->sweep_sha256, sizeof m->sweep_sha256) != 0)
+        bad = "identity.sweep_sha256";
+    else if (get_str(id, "scenario_sha256", m->scenario_sha256, sizeof m->scenario_sha256))
+        bad = "identity.scenario_sha256";
+    else if (get_str(id, "vehicle_sha256", m->vehicle_sha256, sizeof m->vehicle_sha256))
+        bad = "identity.vehicle_sha256";
+    else if (get_str(id, "vdtest_version", m->version, sizeof m->version) != 0)
+        bad = "identity.vdtest_version";
+    else if (get_str(id, "git_hash", m->git_hash, sizeof m->git_hash) != 0)
+        bad = "identity.git_hash";
+    else if (get_str(id, "name", m->name, sizeof m->name) != 0)
+        bad = "identity.name";
+    else if (get_int(id, "points", &m->n_points) != 0 || m->n_points < 1 ||
+             m->n_points > VD_SWEEP_MAX_POINTS)
+        bad = "identity.points";
+    else if (!sh || sh->kind != VD_JOBJECT)
+        bad = "shard";
+    else if (get_int(sh, "index", &v) != 0 || v < 1 || v > VD_SWEEP_MAX_POINTS)
+        bad = "shard.index";
+    else if ((m->shard.index = (int)v, get_int(sh, "count", &v)) != 0 || v < m->shard.index ||
+             v > VD_SWEEP_MAX_POINTS)
+        bad = "shard.count";
+    else if ((m->shard.count = (int)v, get_int(sh, "first", &m->shard.first)) != 0 ||
+             m->shard.first < 0 || m->shard.first > m->n_points)
+        bad = "shard.first";
+    else if (get_int(sh, "end", &m->shard.end) != 0 || m->shard.end < m->shard.first ||
+             m->shard.end > m->n_points)
+        bad = "shard.end";
+    const vd_jvalue *axes = bad ? NULL : vd_jget(id, "axes");
+    if (!bad && (!axes || axes->kind != VD_JARRAY || axes->n < 1 ||
+                 axes->n > VD_SWEEP_MAX_AXES))
+        bad = "identity.axes";
+    if (!bad) {
+        m->n_axes = axes->n;
+        m->axis_paths = calloc((size_t)axes->n, sizeof *m->axis_paths);
+        m->axis_n = calloc((size_t)axes->n, sizeof *m->axis_n);
+        m->axis_values = calloc((size_t)axes->n, sizeof *m->axis_values);
+        m->axis_dim = calloc((size_t)axes->n, sizeof *m->axis_dim);
+        if (!m->axis_paths || !m->axis_n || !m->axis_values || !m->axis_dim) {
+            vd_jfree(&root);
+            vd_sweep_manifest_free(m);
+            return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+        }
+        long long product = 1;
+        int dims = 0;
+        for (int a = 0; a < axes->n && !bad; a++) {
+            const vd_jvalue *ax = &axes->items[a];
+            const vd_jvalue *p = vd_jget(ax, "path"), *vals = vd_jget(ax, "values");
+            long long dim;
+            if (!p || p->kind != VD_JSTRING || !vals || vals->kind != VD_JARRAY ||
+                vals->n < 1 || get_int(ax, "dim", &dim) != 0 || dim < 0 || dim > dims) {
+                bad = "identity.axes";
+                break;
+            }
+            if (dim == dims) { /* a new dimension */
+                dims++;
+                product *= vals->n;
+            } else if (m->axis_n[a - 1] != vals->n || m->axis_dim[a - 1] != dim) {
+                bad = "identity.axes (zip group)";
+                break;
+            }
+            m->axis_dim[a] = (int)dim;
+            m->axis_n[a] = vals->n;
+            if (!(m->axis_paths[a] = dup_str(p->string)) ||
+                !(m->axis_values[a] = calloc((size_t)vals->n, sizeof(char *)))) {
+                bad = "out of memory";
+                break;
+            }
+            for (int i = 0; i < vals->n; i++) {
+                if (vals->items[i].kind != VD_JSTRING) {
+                    bad = "identity.axes values";
+                    break;
+                }
+                if (!(m->axis_values[a][i] = dup_str(vals->items[i].string))) {
+                    bad = "out of memory";
+                    break;
+                }
+            }
+        }
+        if (!bad && product != m->n_points)
+            bad = "identity.points (not the product of the axes)";
+        m->n_dims = dims;
+    }
+    if (!bad) {
+        const vd_jvalue *sets = vd_jget(id, "overrides");
+        const vd_jvalue *sp = vd_jget(vd_jget(&root, "sweep"), "path");
+        const vd_jvalue *cp = vd_jget(vd_jget(&root, "scenario"), "path");
+        const vd_jvalue *hp = vd_jget(vd_jget(&root, "vehicle"), "path");
+        if (!sets || sets->kind != VD_JARRAY)
+            bad = "identity.overrides";
+        else if (!sp || sp->kind != VD_JSTRING || !cp || cp->kind != VD_JSTRING || !hp ||
+                 hp->kind != VD_JSTRING)
+            bad = "sweep/scenario/vehicle paths";
+        else if (!(m->sweep_path = dup_str(sp->string)) ||
+                 !(m->scenario_path = dup_str(cp->string)) ||
+                 !(m->vehicle_path = dup_str(hp->string)) ||
+                 !(m->sets = calloc((size_t)sets->n + 1, sizeof *m->sets)))
+            bad = "out of memory";
+        for (int i = 0; !bad && i < sets->n; i++) {
+            if (sets->items[i].kind != VD_JSTRING)
+                bad = "identity.overrides";
+            else if (!(m->sets[i] = dup_str(sets->items[i].string)))
+                bad = "out of memory";
+            else
+                m->n_sets = i + 1;
+        }
+    }
+    vd_jfree(&root);
+    if (bad) {
+        vd_sweep_manifest_free(m);
+        if (strcmp(bad, "out of memory") == 0)
+            return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+        return vd_error_set(err, VD_ERR_INPUT, path, 0, 0,
+                            "not a sweep manifest: %s missing or invalid", bad);
+    }
+    return VD_OK;
+}
+
+const char *vd_sweep_manifest_value(const vd_sweep_manifest *m, int a, long long id)
+{
+    /* row-major: the stride of a dimension is the product of the later ones */
+    long long stride = 1;
+    int d = m->axis_dim[a];
+    int seen_dim = -1;
+    for (int k = m->n_axes - 1; k >= 0; k--) {
+        if (m->axis_dim[k] <= d)
+            break;
+        if (m->axis_dim[k] != seen_dim) {
+            stride *= m->axis_n[k];
+            seen_dim = m->axis_dim[k];
+        }
+    }
+    return m->axis_values[a][(id / stride) % m->axis_n[a]];
+}
+
+vd_status vd_sweep_from_manifest(const vd_sweep_manifest *m, vd_sweep *sw)
+{
+    memset(sw, 0, sizeof *sw);
+    if (m->n_axes > VD_SWEEP_MAX_AXES)
+        return VD_ERR_INPUT;
+    int ok = (sw->path = dup_str(m->sweep_path)) && (sw->name = dup_str(m->name)) &&
+             (sw->scenario = dup_str(m->scenario_path));
+    snprintf(sw->sha256, sizeof sw->sha256, "%s", m->sweep_sha256);
+    for (int a = 0; ok && a < m->n_axes; a++) {
+        vd_sweep_axis *ax = &sw->axes[a];
+        sw->n_axes = a + 1;
+        ax->dim = m->axis_dim[a];
+        if (!(ax->path = dup_str(m->axis_paths[a])) ||
+            !(ax->values = calloc((size_t)m->axis_n[a], sizeof *ax->values))) {
+            ok = 0;
+            break;
+        }
+        for (int k = 0; k < m->axis_n[a]; k++) {
+            if (!(ax->values[k] = dup_str(m->axis_values[a][k]))) {
+                ok = 0;
+                break;
+            }
+            ax->n = k + 1;
+        }
+        sw->dim_len[ax->dim] = m->axis_n[a];
+    }
+    sw->n_dims = m->n_dims;
+    sw->n_points = m->n_points;
+    if (!ok) {
+        vd_sweep_free(sw);
+        return VD_ERR_INTERNAL;
+    }
+    return VD_OK;
+}

@@ -1,0 +1,626 @@
+/* vdtest — sweeps: one point run in-process, its files, and the results table.
+ *
+ * A point is the base scenario loaded through vd_config_load with the
+ * point's --set values (and the sweep's extra ones), run by vd_run without a
+ * trace (with --traces: DIR/points/NNNNNN/{trace.csv.gz, summary.json,
+ * course.csv}). Its result goes to DIR/points/NNNNNN.json (tmp + fsync +
+ * rename): the run's summary plus the point id, its values and the manifest
+ * hash. A point whose inputs do not load or whose simulation diverges is a
+ * result too, with verdict "error" and the reason.
+ *
+ * results.csv is built from the point files alone (by `sweep` and by
+ * `merge` with the same code), so a sharded and merged table is
+ * byte-identical to an unsharded one. */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "vdtest/golden.h"
+#include "vdtest/io.h"
+#include "vdtest/sim.h"
+#include "vdtest/sweep.h"
+#include "vdtest/version.h"
+
+int vd_sweep_point_path(char *buf, size_t n, const char *dir, long long id)
+{
+    int k = snprintf(buf, n, "%s/points/%06lld.json", dir, id);
+    return k < 0 || (size_t)k >= n ? -1 : 0;
+}
+
+static int point_dir(char *buf, size_t n, const char *dir, long long id)
+{
+    int k = snprintf(buf, n, "%s/points/%06lld", dir, id);
+    return k < 0 || (size_t)k >= n ? -1 : 0;
+}
+
+/* ---- running a point ----------------------------------------------------------- */
+
+vd_status vd_sweep_runner_init(vd_sweep_runner *r)
+{
+    int n = r->n_sets + r->sw->n_axes;
+    r->sc = malloc(sizeof *r->sc);
+    r->veh = malloc(sizeof *r->veh);
+    r->res = malloc(sizeof *r->res);
+    r->errs = malloc(sizeof *r->errs);
+    r->ov = calloc((size_t)n + 1, sizeof *r->ov);
+    r->ov_text = calloc((size_t)n + 1, sizeof *r->ov_text);
+    r->ov_buf = calloc((size_t)r->sw->n_axes + 1, sizeof *r->ov_buf);
+    if (!r->sc || !r->veh || !r->res || !r->errs || !r->ov || !r->ov_text || !r->ov_buf) {
+        vd_sweep_runner_free(r);
+        return VD_ERR_INTERNAL;
+    }
+    for (int i = 0; i < r->n_sets; i++) {
+        r->ov[i] = r->sets[i];
+        r->ov_text[i] = r->set_texts[i];
+    }
+    return VD_OK;
+}
+
+void vd_sweep_runner_free(vd_sweep_runner *r)
+{
+    if (r->ov_buf)
+        for (int a = 0; a < r->sw->n_axes; a++)
+            free(r->ov_buf[a]);
+    free(r->sc);
+    free(r->veh);
+    free(r->res);
+    free(r->errs);
+    free(r->ov);
+    free(r->ov_text);
+    free(r->ov_buf);
+    r->sc = NULL;
+    r->veh = NULL;
+    r->res = NULL;
+    r->errs = NULL;
+    r->ov = NULL;
+    r->ov_text = NULL;
+    r->ov_buf = NULL;
+}
+
+typedef struct pinfo {
+    long long id;
+    const char *const *vals;
+    const char *verdict;
+    const char *reason;
+    int ran;          /* the inputs loaded: sc, veh, res are meaningful */
+    const char *trace_name; /* relative to the JSON file's directory, or NULL */
+    const char *sc_hash, *veh_hash;
+} pinfo;
+
+/* The run's summary (the keys of `vdtest run`'s summary.json); with
+ * point != 0 also the point's id, values and manifest hash first. */
+static void emit_summary(vd_json *j, const vd_sweep_runner *r, const pinfo *p, int point)
+{
+    const vd_result *res = r->res;
+    const vd_sweep *sw = r->sw;
+    vd_json_begin_object(j, NULL);
+    if (point) {
+        vd_json_int(j, "point", p->id);
+        vd_json_string(j, "manifest", r->hash);
+        vd_json_begin_object(j, "values");
+        for (int a = 0; a < sw->n_axes; a++)
+            vd_json_string(j, sw->axes[a].path, p->vals[a]);
+        vd_json_end_object(j);
+    }
+    vd_json_string(j, "scenario", p->ran ? r->sc->name : "");
+    vd_json_string(j, "vehicle", p->ran ? r->veh->name : "");
+    vd_json_string(j, "verdict", p->verdict);
+    vd_json_string(j, "reason", p->reason);
+    vd_json_begin_object(j, "kpis");
+    if (p->ran)
+        for (int i = 0; i < res->n_kpis; i++)
+            vd_json_number(j, res->kpis[i].name, res->kpis[i].value);
+    vd_json_end_object(j);
+    if (p->ran) {
+        vd_json_begin_object(j, "footprint");
+        vd_json_number(j, "front_m", r->veh->cg_to_front_axle + r->veh->dimensions.front_overhang);
+        vd_json_number(j, "rear_m", r->veh->wheelbase - r->veh->cg_to_front_axle +
+                                        r->veh->dimensions.rear_overhang);
+        vd_json_number(j, "width_m", r->veh->dimensions.width);
+        vd_json_end_object(j);
+    }
+    vd_json_begin_array(j, "hit_cones");
+    if (p->ran)
+        for (int i = 0; i < res->n_hit_cones; i++)
+            vd_json_int(j, NULL, res->hit_cones[i]);
+    vd_json_end_array(j);
+    vd_json_number(j, "sim_time_s", p->ran ? res->sim_time_s : 0);
+    vd_json_number(j, "cpu_time_s", p->ran ? res->cpu_time_s : 0);
+    vd_json_number(j, "realtime_factor",
+                   p->ran && res->cpu_time_s > 0 ? res->sim_time_s / res->cpu_time_s : NAN);
+    vd_json_int(j, "steps", p->ran ? res->steps : 0);
+    vd_json_string(j, "vdtest_version", vd_version());
+    vd_json_string(j, "git_hash", vd_git_hash());
+    vd_json_string(j, "compiler", vd_build_compiler());
+    vd_json_string(j, "cflags", vd_build_flags());
+    if (p->ran) {
+        vd_json_number(j, "dt_s", r->sc->simulation.dt);
+        vd_json_number(j, "output_rate_hz", r->sc->simulation.output_rate);
+        vd_json_string(j, "format",
+                       r->sc->simulation.format == VD_FMT_CSV ? "csv" : "csv.gz");
+    }
+    if (p->trace_name)
+        vd_json_string(j, "trace", p->trace_name);
+    else
+        vd_json_null(j, "trace");
+    vd_json_begin_array(j, "overrides");
+    for (int i = 0; i < r->n_sets + sw->n_axes; i++)
+        vd_json_string(j, NULL, r->ov_text[i]);
+    vd_json_end_array(j);
+    vd_json_begin_object(j, "inputs");
+    vd_json_begin_object(j, "scenario");
+    vd_json_string(j, "path", sw->scenario);
+    vd_json_string(j, "sha256", p->sc_hash);
+    vd_json_end_object(j);
+    vd_json_begin_object(j, "vehicle");
+    vd_json_string(j, "path", p->ran ? r->sc->vehicle_path : r->vehicle_path);
+    vd_json_string(j, "sha256", p->veh_hash);
+    vd_json_end_object(j);
+    vd_json_end_object(j);
+    if (p->ran && (res->fail_state[0] || res->fail_time_s > 0)) {
+        vd_json_begin_object(j, "divergence");
+        vd_json_number(j, "time_s", res->fail_time_s);
+        vd_json_string(j, "state", res->fail_state);
+        vd_json_end_object(j);
+    }
+    vd_json_end_object(j);
+}
+
+static vd_status write_json(const char *path, const vd_sweep_runner *r, const pinfo *p,
+                            int point, vd_error *err)
+{
+    vd_json j;
+    vd_json_init(&j);
+    emit_summary(&j, r, p, point);
+    vd_status st;
+    if (j.failed)
+        st = vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+    else
+        st = vd_write_file_atomic(path, j.buf, j.len, err);
+    vd_json_free(&j);
+    return st;
+}
+
+vd_status vd_sweep_run_point(vd_sweep_runner *r, long long id, int *verdict, vd_error *err)
+{
+    const vd_sweep *sw = r->sw;
+    const char *vals[VD_SWEEP_MAX_AXES];
+    vd_sweep_point_values(sw, id, vals);
+    for (int a = 0; a < sw->n_axes; a++) {
+        int k = r->n_sets + a;
+        r->ov[k].path = sw->axes[a].path;
+        r->ov[k].value = vals[a];
+        free(r->ov_buf[a]);
+        size_t len = strlen(sw->axes[a].path) + strlen(vals[a]) + 2;
+        if (!(r->ov_buf[a] = malloc(len)))
+            return vd_error_set(err, VD_ERR_INTERNAL, r->dir, 0, 0, "out of memory");
+        snprintf(r->ov_buf[a], len, "%s=%s", sw->axes[a].path, vals[a]);
+        r->ov_text[k] = r->ov_buf[a];
+    }
+    char json_path[4096], pdir[4096], trace_path[4200], course_path[4200], summary_path[4200];
+    if (vd_sweep_point_path(json_path, sizeof json_path, r->dir, id) != 0 ||
+        point_dir(pdir, sizeof pdir, r->dir, id) != 0)
+        return vd_error_set(err, VD_ERR_IO, r->dir, 0, 0, "path too long");
+    pinfo p;
+    memset(&p, 0, sizeof p);
+    p.id = id;
+    p.vals = vals;
+    p.sc_hash = r->scenario_sha256;
+    p.veh_hash = r->vehicle_sha256;
+    char reason[2048] = "";
+    memset(r->res, 0, sizeof *r->res);
+    int n_ov = r->n_sets + sw->n_axes;
+    vd_status st = vd_config_load(sw->scenario, r->ov, n_ov, r->sc, r->veh, r->errs);
+    if (st != VD_OK) {
+        /* a combination the up-front check (first and last point) did not
+         * cover: a result with verdict "error" */
+        if (r->errs->n > 0) {
+            char line[2048];
+            vd_error_format(&r->errs->e[0], line, sizeof line);
+            int more = r->errs->n - 1 + r->errs->dropped;
+            snprintf(reason, sizeof reason, "input: %.1900s%s", line,
+                     more > 0 ? " (and more)" : "");
+        } else {
+            snprintf(reason, sizeof reason, "input: the scenario does not load");
+        }
+        p.verdict = "error";
+        p.reason = reason;
+        *verdict = 2;
+        return write_json(json_path, r, &p, 1, err);
+    }
+    p.ran = 1;
+    /* the vehicle may be an axis itself */
+    char veh_hash[65];
+    if (strcmp(r->sc->vehicle_path, r->vehicle_path) != 0) {
+        vd_error he;
+        if (vd_sha256_file(r->sc->vehicle_path, veh_hash, &he) != VD_OK)
+            snprintf(veh_hash, sizeof veh_hash, "unknown");
+        p.veh_hash = veh_hash;
+    }
+    vd_run_options ro;
+    memset(&ro, 0, sizeof ro);
+    ro.format = r->sc->simulation.format;
+    const char *tname = ro.format == VD_FMT_CSV ? "trace.csv" : "trace.csv.gz";
+    char trace_rel[64];
+    if (r->traces) {
+        int k1 = snprintf(trace_path, sizeof trace_path, "%s/%s", pdir, tname);
+        int k2 = snprintf(course_path, sizeof course_path, "%s/course.csv", pdir);
+        int k3 = snprintf(summary_path, sizeof summary_path, "%s/summary.json", pdir);
+        if (k1 < 0 || (size_t)k1 >= sizeof trace_path || k2 < 0 ||
+            (size_t)k2 >= sizeof course_path || k3 < 0 || (size_t)k3 >= sizeof summary_path)
+            return vd_error_set(err, VD_ERR_IO, pdir, 0, 0, "path too long");
+        if ((st = vd_mkdir_p(pdir, err)) != VD_OK)
+            return st;
+        unlink(course_path);
+        ro.trace_path = trace_path;
+        ro.course_path = course_path;
+    }
+    vd_error rerr;
+    memset(&rerr, 0, sizeof rerr);
+    st = vd_run(r->sc, r->veh, &ro, r->res, &rerr);
+    if (st == VD_OK) {
+        p.verdict = r->res->verdict == VD_PASS ? "pass" : "fail";
+        p.reason = r->res->reason;
+        *verdict = r->res->verdict == VD_PASS ? 0 : 1;
+        if (r->traces) {
+            snprintf(trace_rel, sizeof trace_rel, "%06lld/%s", id, tname);
+            p.trace_name = tname;
+            if ((st = write_json(summary_path, r, &p, 0, err)) != VD_OK)
+                return st;
+            p.trace_name = trace_rel;
+        }
+        return write_json(json_path, r, &p, 1, err);
+    }
+    if (r->traces) {
+        unlink(trace_path);
+        unlink(course_path);
+    }
+    if (st == VD_ERR_DIVERGED) {
+        const char *state = r->res->fail_state[0] ? r->res->fail_state : rerr.msg;
+        const char *sep = strstr(state, " s: ");
+        if (strncmp(state, "t=", 2) == 0 && sep)
+            state = sep + 4;
+        snprintf(reason, sizeof reason, "diverged at t=%.4g s: %.1900s", r->res->fail_time_s,
+                 state);
+    } else if (st == VD_ERR_INPUT || st == VD_ERR_USAGE) {
+        char line[2048];
+        vd_error_format(&rerr, line, sizeof line);
+        snprintf(reason, sizeof reason, "input: %.1900s", line);
+    } else {
+        /* the run could not be done (a trace not writable, out of memory):
+         * no result; the point runs again on --resume */
+        *err = rerr;
+        return st == VD_OK ? VD_ERR_INTERNAL : st;
+    }
+    p.verdict = "error";
+    p.reason = reason;
+    *verdict = 2;
+    if (r->traces && write_json(summary_path, r, &p, 0, err) != VD_OK)
+        return VD_ERR_IO;
+    return write_json(json_path, r, &p, 1, err);
+}
+
+/* ---- reading points back ---------------------------------------------------------- */
+
+static int intern(vd_sweep_table *t, const char *name, int hint)
+{
+    if (hint < t->n_names && strcmp(t->names[hint], name) == 0)
+        return hint;
+    for (int i = 0; i < t->n_names; i++)
+        if (strcmp(t->names[i], name) == 0)
+            return i;
+    if (t->n_names == t->cap_names) {
+        int nc = t->cap_names ? 2 * t->cap_names : 32;
+        char **nv = realloc(t->names, (size_t)nc * sizeof *nv);
+        if (!nv)
+            return -1;
+        t->names = nv;
+        t->cap_names = nc;
+    }
+    size_t l = strlen(name);
+    char *d = malloc(l + 1);
+    if (!d)
+        return -1;
+    memcpy(d, name, l + 1);
+    t->names[t->n_names] = d;
+    return t->n_names++;
+}
+
+/* Validate a parsed point against the manifest; fill pt when t is given. */
+static vd_status check_point(const vd_sweep_manifest *m, vd_sweep_table *t,
+                             const vd_jvalue *root, const char *path, long long id,
+                             int need_trace, vd_sweep_point *pt, vd_error *err)
+{
+    const vd_jvalue *v;
+    v = vd_jget(root, "point");
+    if (!v || v->kind != VD_JNUMBER || v->number != (double)id)
+        return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "not point %lld", id);
+    v = vd_jget(root, "manifest");
+    if (!v || v->kind != VD_JSTRING || strcmp(v->string, m->hash) != 0)
+        return vd_error_set(err, VD_ERR_INPUT, path, 0, 0,
+                            "of another sweep (manifest hash %.64s, expected %s)",
+                            v && v->kind == VD_JSTRING ? v->string : "missing", m->hash);
+    const vd_jvalue *vals = vd_jget(root, "values");
+    if (!vals || vals->kind != VD_JOBJECT || vals->n != m->n_axes)
+        return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "values missing or incomplete");
+    for (int a = 0; a < m->n_axes; a++) {
+        const vd_jvalue *x = vd_jget(vals, m->axis_paths[a]);
+        const char *want = vd_sweep_manifest_value(m, a, id);
+        if (!x || x->kind != VD_JSTRING || strcmp(x->string, want) != 0)
+            return vd_error_set(err, VD_ERR_INPUT, path, 0, 0,
+                                "values.%s is not '%s' as the manifest says", m->axis_paths[a],
+                                want);
+    }
+    const vd_jvalue *verdict = vd_jget(root, "verdict"), *reason = vd_jget(root, "reason");
+    if (!verdict || verdict->kind != VD_JSTRING ||
+        (strcmp(verdict->string, "pass") != 0 && strcmp(verdict->string, "fail") != 0 &&
+         strcmp(verdict->string, "error") != 0))
+        return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "verdict missing or invalid");
+    if (!reason || reason->kind != VD_JSTRING)
+        return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "reason missing");
+    const vd_jvalue *kpis = vd_jget(root, "kpis");
+    if (!kpis || kpis->kind != VD_JOBJECT)
+        return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "kpis missing");
+    for (int i = 0; i < kpis->n; i++)
+        if (kpis->items[i].kind != VD_JNUMBER && kpis->items[i].kind != VD_JNULL)
+            return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "kpis.%s is not a number",
+                                kpis->keys[i]);
+    const vd_jvalue *tr = vd_jget(root, "trace");
+    int has_trace = tr && tr->kind == VD_JSTRING;
+    if (need_trace && strcmp(verdict->string, "error") != 0) {
+        /* the trace must be there too (it was committed before the point file) */
+        char tp[4200];
+        const char *slash = strrchr(path, '/');
+        int dl = slash ? (int)(slash - path) : 0;
+        int k = has_trace ? snprintf(tp, sizeof tp, "%.*s/%s", dl, path, tr->string) : -1;
+        if (k < 0 || (size_t)k >= sizeof tp || strstr(tr->string, "..") || tr->string[0] == '/')
+            return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "run without a trace");
+        struct stat sb;
+        if (stat(tp, &sb) != 0 || !S_ISREG(sb.st_mode))
+            return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "trace %s missing", tp);
+    }
+    if (!t)
+        return VD_OK;
+    memset(pt, 0, sizeof *pt);
+    pt->id = id;
+    snprintf(pt->verdict, sizeof pt->verdict, "%s", verdict->string);
+    pt->has_trace = has_trace;
+    size_t rl = strlen(reason->string);
+    pt->reason = malloc(rl + 1);
+    pt->kpi = malloc((size_t)(kpis->n + 1) * sizeof *pt->kpi);
+    pt->value = malloc((size_t)(kpis->n + 1) * sizeof *pt->value);
+    if (!pt->reason || !pt->kpi || !pt->value)
+        goto oom;
+    memcpy(pt->reason, reason->string, rl + 1);
+    for (int i = 0; i < kpis->n; i++) {
+        int k = intern(t, kpis->keys[i], i);
+        if (k < 0)
+            goto oom;
+        pt->kpi[i] = k;
+        pt->value[i] = kpis->items[i].kind == VD_JNUMBER ? kpis->items[i].number : NAN;
+    }
+    pt->n_kpis = kpis->n;
+    return VD_OK;
+oom:
+    free(pt->reason);
+    free(pt->kpi);
+    free(pt->value);
+    memset(pt, 0, sizeof *pt);
+    return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+}
+
+static vd_status read_point(const vd_sweep_manifest *m, vd_sweep_table *t, const char *path,
+                            long long id, int need_trace, vd_sweep_point *pt, vd_error *err)
+{
+    vd_jvalue root;
+    vd_status st = vd_jparse_file(path, &root, err);
+    if (st != VD_OK)
+        return st == VD_ERR_INTERNAL ? st : VD_ERR_INPUT;
+    st = check_point(m, t, &root, path, id, need_trace, pt, err);
+    vd_jfree(&root);
+    return st;
+}
+
+vd_status vd_sweep_read_point(vd_sweep_table *t, const char *path, long long id,
+                              int need_trace, vd_sweep_point *pt, vd_error *err)
+{
+    return read_point(t->m, t, path, id, need_trace, pt, err);
+}
+
+int vd_sweep_point_done(const vd_sweep_manifest *m, const char *dir, long long id,
+                        int need_trace)
+{
+    char path[4096];
+    if (vd_sweep_point_path(path, sizeof path, dir, id) != 0)
+        return 0;
+    if (access(path, F_OK) != 0)
+        return 0;
+    vd_error err;
+    return read_point(m, NULL, path, id, need_trace, NULL, &err) == VD_OK;
+}
+
+/* ---- the table ------------------------------------------------------------------ */
+
+void vd_sweep_table_init(vd_sweep_table *t, const vd_sweep_manifest *m, long long first,
+                         long long end)
+{
+    memset(t, 0, sizeof *t);
+    t->m = m;
+    t->first = first;
+    t->end = end;
+    if (end > first)
+        t->pts = calloc((size_t)(end - first), sizeof *t->pts);
+}
+
+void vd_sweep_table_free(vd_sweep_table *t)
+{
+    if (t->pts)
+        for (long long i = 0; i < t->end - t->first; i++) {
+            free(t->pts[i].reason);
+            free(t->pts[i].kpi);
+            free(t->pts[i].value);
+        }
+    free(t->pts);
+    for (int i = 0; i < t->n_names; i++)
+        free(t->names[i]);
+    free(t->names);
+    memset(t, 0, sizeof *t);
+}
+
+typedef struct tbuf {
+    char *p;
+    size_t len, cap;
+    int failed;
+} tbuf;
+
+static void tput(tbuf *b, const char *s, size_t n)
+{
+    if (b->failed)
+        return;
+    if (b->len + n + 1 > b->cap) {
+        size_t nc = b->cap ? b->cap : 65536;
+        while (nc < b->len + n + 1)
+            nc *= 2;
+        char *np = realloc(b->p, nc);
+        if (!np) {
+            b->failed = 1;
+            return;
+        }
+        b->p = np;
+        b->cap = nc;
+    }
+    memcpy(b->p + b->len, s, n);
+    b->len += n;
+    b->p[b->len] = '\0';
+}
+
+/* A CSV field, quoted when it holds a comma, a quote, CR, LF or edge blanks. */
+static void tfield(tbuf *b, const char *s)
+{
+    size_t n = strlen(s);
+    int q = strpbrk(s, ",\"\r\n") != NULL ||
+            (n > 0 && (s[0] == ' ' || s[0] == '\t' || s[n - 1] == ' ' || s[n - 1] == '\t'));
+    if (!q) {
+        tput(b, s, n);
+        return;
+    }
+    tput(b, "\"", 1);
+    for (const char *c = s; *c; c++) {
+        if (*c == '"')
+            tput(b, "\"", 1);
+        tput(b, c, 1);
+    }
+    tput(b, "\"", 1);
+}
+
+/* The shortest of %.15g..%.17g that reads back to v (as in summary.json). */
+static void tnumber(tbuf *b, double v)
+{
+    if (!isfinite(v))
+        return; /* null: empty */
+    char s[40];
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(s, sizeof s, "%.*g", prec, v);
+        if (strtod(s, NULL) == v)
+            break;
+    }
+    for (char *c = s; *c; c++)
+        if (*c == ',')
+            *c = '.';
+    tput(b, s, strlen(s));
+}
+
+char *vd_sweep_table_csv(const vd_sweep_table *t, size_t *len)
+{
+    tbuf b = {0};
+    const vd_sweep_manifest *m = t->m;
+    tput(&b, "point", 5);
+    for (int a = 0; a < m->n_axes; a++) {
+        tput(&b, ",", 1);
+        tfield(&b, m->axis_paths[a]);
+    }
+    tput(&b, ",verdict,reason", 15);
+    for (int k = 0; k < t->n_names; k++) {
+        tput(&b, ",", 1);
+        tfield(&b, t->names[k]);
+    }
+    tput(&b, "\n", 1);
+    double *row = malloc((size_t)(t->n_names + 1) * sizeof *row);
+    if (!row) {
+        free(b.p);
+        return NULL;
+    }
+    for (long long i = 0; i < t->end - t->first; i++) {
+        const vd_sweep_point *p = &t->pts[i];
+        char id[32];
+        int k = snprintf(id, sizeof id, "%lld", t->first + i);
+        tput(&b, id, (size_t)k);
+        for (int a = 0; a < m->n_axes; a++) {
+            tput(&b, ",", 1);
+            tfield(&b, vd_sweep_manifest_value(m, a, t->first + i));
+        }
+        tput(&b, ",", 1);
+        tfield(&b, p->verdict);
+        tput(&b, ",", 1);
+        tfield(&b, p->reason ? p->reason : "");
+        for (int c = 0; c < t->n_names; c++)
+            row[c] = NAN;
+        for (int c = 0; c < p->n_kpis; c++)
+            row[p->kpi[c]] = p->value[c];
+        for (int c = 0; c < t->n_names; c++) {
+            tput(&b, ",", 1);
+            tnumber(&b, row[c]);
+        }
+        tput(&b, "\n", 1);
+    }
+    free(row);
+    if (b.failed) {
+        free(b.p);
+        return NULL;
+    }
+    *len = b.len;
+    return b.p;
+}
+
+vd_status vd_sweep_copy_file(const char *from, const char *to, vd_error *err)
+{
+    int fd = open(from, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return vd_error_set(err, VD_ERR_IO, from, 0, 0, "cannot open: %s", strerror(errno));
+    char *buf = NULL;
+    size_t len = 0, cap = 0;
+    for (;;) {
+        if (len == cap) {
+            size_t nc = cap ? 2 * cap : 16384;
+            char *nb = realloc(buf, nc);
+            if (!nb) {
+                free(buf);
+                close(fd);
+                return vd_error_set(err, VD_ERR_INTERNAL, from, 0, 0, "out of memory");
+            }
+            buf = nb;
+            cap = nc;
+        }
+        ssize_t r = read(fd, buf + len, cap - len);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r < 0) {
+            int e = errno;
+            free(buf);
+            close(fd);
+            return vd_error_set(err, VD_ERR_IO, from, 0, 0, "cannot read: %s", strerror(e));
+        }
+        if (r == 0)
+            break;
+        len += (size_t)r;
+    }
+    close(fd);
+    vd_status st = vd_write_file_atomic(to, buf, len, err);
+    free(buf);
+    return st;
+}

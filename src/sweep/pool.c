@@ -1,0 +1,525 @@
+/* vdtest — sweeps: worker processes.
+ *
+ * The master forks N workers once; each runs points in-process (no exec per
+ * point: the per-point cost is loading the YAML and writing one JSON file).
+ * The master hands out ids one at a time, lowest first, over a pipe per
+ * worker, and reads a fixed-size reply (smaller than PIPE_BUF, so written
+ * atomically) from another pipe per worker. Which worker runs which point
+ * does not change any result: each point computes alone.
+ *
+ * A worker that dies (a crash in a point) loses that point only: the master
+ * notes it, starts another worker and goes on. SIGINT/SIGTERM: the master
+ * stops handing out ids, kills the workers, removes their unfinished
+ * temporary files and returns with stats->signal set. Workers die with the
+ * master (PR_SET_PDEATHSIG on Linux; elsewhere at the next id they read). */
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+
+#include "vdtest/sweep.h"
+
+#define MAX_RESPAWNS 16
+
+enum { R_RESULT = 0, R_SKIPPED = 1, R_FAILED = 2 };
+
+typedef struct reply {
+    long long id;
+    int code;     /* R_* */
+    int verdict;  /* 0 pass, 1 fail, 2 error */
+    double cpu_s; /* the point's simulation CPU time */
+    char msg[232];
+} reply;
+
+typedef struct worker {
+    pid_t pid;
+    int to_fd, from_fd; /* master's ends; -1 when closed */
+    long long cur;      /* id being run, -1 idle */
+    size_t got;         /* bytes of the reply read so far */
+    reply r;
+} worker;
+
+static volatile sig_atomic_t got_signal;
+static int sig_pipe[2] = {-1, -1};
+
+static void on_signal(int s)
+{
+    int e = errno;
+    if (!got_signal)
+        got_signal = s;
+    if (sig_pipe[1] >= 0) {
+        char c = 'x';
+        if (write(sig_pipe[1], &c, 1) < 0) {
+            /* the pipe is full: a wake-up is pending anyway */
+        }
+    }
+    errno = e;
+}
+
+static double wall_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int write_full(int fd, const void *buf, size_t n)
+{
+    const char *p = buf;
+    while (n > 0) {
+        ssize_t w = write(fd, p, n);
+        if (w < 0) {
+            if (errno == EINTR)
+                continue;
+            return -1;
+        }
+        p += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+/* 1 read all, 0 end of file, -1 error */
+static int read_full(int fd, void *buf, size_t n)
+{
+    char *p = buf;
+    size_t got = 0;
+    while (got < n) {
+        ssize_t r = read(fd, p + got, n - got);
+        if (r < 0) {
+            if (errno == EINTR)
+                continue;
+            return -1;
+        }
+        if (r == 0)
+            return got == 0 ? 0 : -1;
+        got += (size_t)r;
+    }
+    return 1;
+}
+
+/* ---- the worker ------------------------------------------------------------------ */
+
+__attribute__((noreturn)) static void worker_main(const vd_sweep_exec *x, int in_fd, int out_fd,
+                                                  pid_t master)
+{
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    signal(SIGPIPE, SIG_DFL);
+#ifdef __linux__
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+#endif
+    if (getppid() != master)
+        _exit(0);
+    vd_sweep_runner r = *x->runner;
+    if (vd_sweep_runner_init(&r) != VD_OK)
+        _exit(3);
+    long long id;
+    while (read_full(in_fd, &id, sizeof id) == 1) {
+        reply rep;
+        memset(&rep, 0, sizeof rep);
+        rep.id = id;
+        if (x->resume && vd_sweep_point_done(x->m, r.dir, id, r.traces)) {
+            rep.code = R_SKIPPED;
+        } else {
+            vd_error err;
+            memset(&err, 0, sizeof err);
+            int verdict = 2;
+            vd_status st = vd_sweep_run_point(&r, id, &verdict, &err);
+            if (st == VD_OK) {
+                rep.code = R_RESULT;
+                rep.verdict = verdict;
+                rep.cpu_s = r.res->cpu_time_s;
+            } else {
+                char line[2048];
+                vd_error_format(&err, line, sizeof line);
+                rep.code = R_FAILED;
+                snprintf(rep.msg, sizeof rep.msg, "%.200s", line);
+            }
+        }
+        if (write_full(out_fd, &rep, sizeof rep) != 0)
+            break;
+    }
+    vd_sweep_runner_free(&r);
+    _exit(0);
+}
+
+/* ---- the master ---------------------------------------------------------------------- */
+
+static int start_worker(const vd_sweep_exec *x, worker *w, const worker *all, int n_all)
+{
+    int to[2], from[2];
+    if (pipe(to) != 0)
+        return -1;
+    if (pipe(from) != 0) {
+        close(to[0]);
+        close(to[1]);
+        return -1;
+    }
+    fflush(stdout);
+    fflush(stderr);
+    pid_t master = getpid();
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(to[0]);
+        close(to[1]);
+        close(from[0]);
+        close(from[1]);
+        return -1;
+    }
+    if (pid == 0) {
+        /* only this worker's ends stay open: the others' pipes must see
+         * their end of file when the master closes them */
+        for (int i = 0; i < n_all; i++) {
+            if (all[i].to_fd >= 0)
+                close(all[i].to_fd);
+            if (all[i].from_fd >= 0)
+                close(all[i].from_fd);
+        }
+        close(to[1]);
+        close(from[0]);
+        close(sig_pipe[0]);
+        close(sig_pipe[1]);
+        sig_pipe[0] = sig_pipe[1] = -1;
+        if (x->lock_fd >= 0)
+            close(x->lock_fd); /* a worker outliving the master must not hold DIR */
+        worker_main(x, to[0], from[1], master);
+    }
+    close(to[0]);
+    close(from[1]);
+    fcntl(to[1], F_SETFD, FD_CLOEXEC);
+    fcntl(from[0], F_SETFD, FD_CLOEXEC);
+    w->pid = pid;
+    w->to_fd = to[1];
+    w->from_fd = from[0];
+    w->cur = -1;
+    w->got = 0;
+    return 0;
+}
+
+static void close_fd(int *fd)
+{
+    if (*fd >= 0)
+        close(*fd);
+    *fd = -1;
+}
+
+/* The temporary files a killed worker may have left for point id. */
+static void remove_tmp(const char *dir, long long id, pid_t pid)
+{
+    static const char *const names[] = {"summary.json", "trace.csv.gz", "trace.csv",
+                                        "course.csv"};
+    char p[4200];
+    int k = snprintf(p, sizeof p, "%s/points/%06lld.json.tmp.%ld", dir, id, (long)pid);
+    if (k > 0 && (size_t)k < sizeof p)
+        unlink(p);
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        k = snprintf(p, sizeof p, "%s/points/%06lld/%s.tmp.%ld", dir, id, names[i], (long)pid);
+        if (k > 0 && (size_t)k < sizeof p)
+            unlink(p);
+    }
+}
+
+static void describe_exit(int status, char *buf, size_t n)
+{
+    if (WIFSIGNALED(status))
+        snprintf(buf, n, "the worker was killed by signal %d (%s)", WTERMSIG(status),
+                 strsignal(WTERMSIG(status)));
+    else
+        snprintf(buf, n, "the worker exited with status %d",
+                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+}
+
+static void progress(const vd_sweep_exec *x, const vd_sweep_stats *s, double t0, int final)
+{
+    long long total = x->end - x->first;
+    long long done = s->ran + s->skipped + s->lost;
+    if (final) {
+        fputs("\r\033[K", stderr);
+        return;
+    }
+    char eta[32] = "--:--";
+    double el = wall_now() - t0;
+    if (s->ran > 0 && done < total) {
+        double rem = el / (double)s->ran * (double)(total - done);
+        long r = (long)(rem + 0.5);
+        if (r >= 3600)
+            snprintf(eta, sizeof eta, "%ld:%02ld:%02ld", r / 3600, r / 60 % 60, r % 60);
+        else
+            snprintf(eta, sizeof eta, "%ld:%02ld", r / 60, r % 60);
+    }
+    enum { W = 30 };
+    char bar[W + 1];
+    int fill = total > 0 ? (int)((double)W * (double)done / (double)total) : W;
+    for (int i = 0; i < W; i++)
+        bar[i] = i < fill ? '#' : '-';
+    bar[W] = '\0';
+    fprintf(stderr, "\r[%s] %lld/%lld %3d%%  ETA %s  (%lld fail, %lld error)\033[K", bar, done,
+            total, total > 0 ? (int)(100.0 * (double)done / (double)total) : 100, eta, s->fail,
+            s->error);
+    fflush(stderr);
+}
+
+vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *s, vd_error *err)
+{
+    memset(s, 0, sizeof *s);
+    s->first_lost = -1;
+    double t0 = wall_now();
+    long long total = x->end - x->first;
+    if (total <= 0)
+        return VD_OK;
+    int nw = x->jobs < 1 ? 1 : x->jobs;
+    if ((long long)nw > total)
+        nw = (int)total;
+    worker *w = calloc((size_t)nw, sizeof *w);
+    struct pollfd *pfd = calloc((size_t)nw + 1, sizeof *pfd);
+    if (!w || !pfd) {
+        free(w);
+        free(pfd);
+        return vd_error_set(err, VD_ERR_INTERNAL, x->runner->dir, 0, 0, "out of memory");
+    }
+    for (int i = 0; i < nw; i++)
+        w[i].to_fd = w[i].from_fd = -1, w[i].pid = -1, w[i].cur = -1;
+
+    got_signal = 0;
+    if (pipe(sig_pipe) != 0) {
+        free(w);
+        free(pfd);
+        return vd_error_set(err, VD_ERR_INTERNAL, x->runner->dir, 0, 0, "pipe: %s",
+                            strerror(errno));
+    }
+    for (int i = 0; i < 2; i++) {
+        fcntl(sig_pipe[i], F_SETFL, O_NONBLOCK);
+        fcntl(sig_pipe[i], F_SETFD, FD_CLOEXEC);
+    }
+    struct sigaction sa, old_int, old_term, old_pipe;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    sa.sa_handler = SIG_IGN;
+    sigaction(SIGPIPE, &sa, &old_pipe);
+
+    vd_status st = VD_OK;
+    long long next = x->first;
+    int alive = 0, respawns = 0;
+    for (int i = 0; i < nw; i++) {
+        if (start_worker(x, &w[i], w, nw) != 0) {
+            st = vd_error_set(err, VD_ERR_INTERNAL, x->runner->dir, 0, 0,
+                              "cannot start a worker: %s", strerror(errno));
+            break;
+        }
+        alive++;
+    }
+    /* hand out the first ids */
+    for (int i = 0; i < nw && st == VD_OK; i++) {
+        if (next < x->end && write_full(w[i].to_fd, &next, sizeof next) == 0)
+            w[i].cur = next++;
+        else
+            close_fd(&w[i].to_fd);
+    }
+    double last_draw = 0;
+    while (alive > 0 && st == VD_OK) {
+        if (got_signal)
+            break;
+        int np = 0;
+        for (int i = 0; i < nw; i++)
+            if (w[i].from_fd >= 0) {
+                pfd[np].fd = w[i].from_fd;
+                pfd[np].events = POLLIN;
+                pfd[np].revents = 0;
+                np++;
+            }
+        pfd[np].fd = sig_pipe[0];
+        pfd[np].events = POLLIN;
+        pfd[np].revents = 0;
+        int pr = poll(pfd, (nfds_t)np + 1, x->progress ? 250 : -1);
+        if (pr < 0 && errno != EINTR) {
+            st = vd_error_set(err, VD_ERR_INTERNAL, x->runner->dir, 0, 0, "poll: %s",
+                              strerror(errno));
+            break;
+        }
+        if (got_signal)
+            break;
+        for (int i = 0; i < nw; i++) {
+            worker *k = &w[i];
+            if (k->from_fd < 0)
+                continue;
+            int ready = 0;
+            for (int q = 0; q < np; q++)
+                if (pfd[q].fd == k->from_fd && pfd[q].revents)
+                    ready = 1;
+            if (!ready)
+                continue;
+            ssize_t r = read(k->from_fd, (char *)&k->r + k->got, sizeof k->r - k->got);
+            if (r < 0 && errno == EINTR)
+                continue;
+            if (r > 0) {
+                k->got += (size_t)r;
+                if (k->got < sizeof k->r)
+                    continue;
+                k->got = 0;
+                const reply *rep = &k->r;
+                if (rep->code == R_SKIPPED) {
+                    s->skipped++;
+                } else if (rep->code == R_RESULT) {
+                    s->ran++;
+                    s->cpu_s += rep->cpu_s;
+                    if (rep->verdict == 0)
+                        s->pass++;
+                    else if (rep->verdict == 1)
+                        s->fail++;
+                    else
+                        s->error++;
+                } else {
+                    s->lost++;
+                    if (s->first_lost < 0 || rep->id < s->first_lost) {
+                        s->first_lost = rep->id;
+                        snprintf(s->lost_reason, sizeof s->lost_reason, "%s", rep->msg);
+                    }
+                }
+                k->cur = -1;
+                if (next < x->end && !got_signal &&
+                    write_full(k->to_fd, &next, sizeof next) == 0)
+                    k->cur = next++;
+                else
+                    close_fd(&k->to_fd); /* the worker sees the end and exits */
+                continue;
+            }
+            /* end of file: the worker is gone */
+            int status = 0;
+            waitpid(k->pid, &status, 0);
+            close_fd(&k->from_fd);
+            close_fd(&k->to_fd);
+            alive--;
+            if (k->cur >= 0) {
+                s->lost++;
+                remove_tmp(x->runner->dir, k->cur, k->pid);
+                if (s->first_lost < 0 || k->cur < s->first_lost) {
+                    s->first_lost = k->cur;
+                    describe_exit(status, s->lost_reason, sizeof s->lost_reason);
+                }
+                k->cur = -1;
+            }
+            k->pid = -1;
+            if (next < x->end && !got_signal && respawns < MAX_RESPAWNS) {
+                respawns++;
+                if (start_worker(x, k, w, nw) == 0) {
+                    alive++;
+                    if (write_full(k->to_fd, &next, sizeof next) == 0)
+                        k->cur = next++;
+                    else
+                        close_fd(&k->to_fd);
+                }
+            }
+        }
+        if (x->progress) {
+            double now = wall_now();
+            if (now - last_draw >= 0.1) {
+                progress(x, s, t0, 0);
+                last_draw = now;
+            }
+        }
+        if (alive == 0 && next < x->end) {
+            /* every worker died and no more may start: the rest are lost */
+            if (s->first_lost < 0 || next < s->first_lost) {
+                s->first_lost = next;
+                snprintf(s->lost_reason, sizeof s->lost_reason,
+                         "workers kept dying (%d restarted)", respawns);
+            }
+            s->lost += x->end - next;
+            next = x->end;
+        }
+    }
+    if (got_signal || st != VD_OK) {
+        for (int i = 0; i < nw; i++)
+            if (w[i].pid > 0)
+                kill(w[i].pid, SIGKILL);
+    }
+    for (int i = 0; i < nw; i++) {
+        close_fd(&w[i].to_fd);
+        if (w[i].pid > 0) {
+            int status;
+            while (waitpid(w[i].pid, &status, 0) < 0 && errno == EINTR) {
+            }
+            if (w[i].cur >= 0)
+                remove_tmp(x->runner->dir, w[i].cur, w[i].pid);
+        }
+        close_fd(&w[i].from_fd);
+    }
+    if (x->progress)
+        progress(x, s, t0, 1);
+    s->signal = got_signal;
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    sigaction(SIGPIPE, &old_pipe, NULL);
+    close_fd(&sig_pipe[0]);
+    close_fd(&sig_pipe[1]);
+    free(w);
+    free(pfd);
+    s->wall_s = wall_now() - t0;
+    return st;
+}
+
+/* Remove "NAME.tmp.PID" files in DIR/points (and its point directories)
+ * whose writer is no longer running: what a killed sweep leaves. */
+void vd_sweep_clean_tmp(const char *dir)
+{
+    char pdir[4096];
+    int k = snprintf(pdir, sizeof pdir, "%s/points", dir);
+    if (k < 0 || (size_t)k >= sizeof pdir)
+        return;
+    DIR *d = opendir(pdir);
+    if (!d)
+        return;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        const char *t = strstr(e->d_name, ".tmp.");
+        char p[4400];
+        if (!t) {
+            /* a point directory (--traces): its files */
+            size_t l = strlen(e->d_name);
+            if (l != 6 || strspn(e->d_name, "0123456789") != 6)
+                continue;
+            k = snprintf(p, sizeof p, "%s/%s", pdir, e->d_name);
+            if (k < 0 || (size_t)k >= sizeof p)
+                continue;
+            DIR *d2 = opendir(p);
+            if (!d2)
+                continue;
+            struct dirent *e2;
+            while ((e2 = readdir(d2)) != NULL) {
+                const char *t2 = strstr(e2->d_name, ".tmp.");
+                if (!t2)
+                    continue;
+                long pid = strtol(t2 + 5, NULL, 10);
+                if (pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH) {
+                    char q[4700];
+                    int k2 = snprintf(q, sizeof q, "%s/%s", p, e2->d_name);
+                    if (k2 > 0 && (size_t)k2 < sizeof q)
+                        unlink(q);
+                }
+            }
+            closedir(d2);
+            continue;
+        }
+        long pid = strtol(t + 5, NULL, 10);
+        if (pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH) {
+            k = snprintf(p, sizeof p, "%s/%s", pdir, e->d_name);
+            if (k > 0 && (size_t)k < sizeof p)
+                unlink(p);
+        }
+    }
+    closedir(d);
+}
