@@ -246,6 +246,31 @@ kill_and_resume() {
     kill_and_resume KILL 137
 }
 
+@test "a worker killed mid-point loses only that point: exit 3, no results.csv; --resume completes it" {
+    "$VDTEST" sweep "$D/long.yaml" -o w -j 2 --set simulation.dt=0.5ms 2>err &
+    pid=$!
+    for _ in $(seq 1 500); do
+        [ -e w/points/000003.json ] && break
+        sleep 0.01
+    done
+    worker=$(pgrep -P "$pid" | head -1)
+    [ -n "$worker" ]
+    kill -KILL "$worker"
+    status=0
+    wait "$pid" || status=$?
+    cat err
+    [ "$status" -eq 3 ]
+    [[ "$(cat err)" == *"1 of 40 points have no result"*"killed by signal 9"* ]]
+    [ ! -e w/results.csv ]
+    # 39 (40 if the worker was killed after renaming its file, before replying)
+    n=$(find w/points -name '*.json' | grep -vc tmp)
+    [ "$n" -ge 39 ]
+    run --separate-stderr "$VDTEST" sweep "$D/long.yaml" -o w -j 2 --set simulation.dt=0.5ms --resume
+    [ "$status" -eq 0 ]
+    [[ "$stderr" == *"$((40 - n)) run now, $n already done"* ]]
+    cmp "$D/long-ref/results.csv" w/results.csv
+}
+
 @test "a second sweep into a directory in use is refused (exit 2); SIGTERM exits 143" {
     "$VDTEST" sweep "$D/long.yaml" -o busy -j 1 --set simulation.dt=0.5ms 2>/dev/null &
     pid=$!
