@@ -112,9 +112,9 @@ demo: $(BUILD)/vdtest
 	$(BUILD)/vdtest run
 
 # The README's pictures, docs/img/*.png (committed): the ISO slalom at CG
-# 0.67 m and 0.90 m drawn together (course from above, time histories) and
-# the CG-height sweep (verdict and max roll against the CG height). Until
-# vdtest sweep is in git the sweep table is made from single runs.
+# 0.67 m and 0.90 m drawn together (course from above, time histories), the
+# CG-height sweep (verdict and max roll against the CG height) and the
+# pass/fail map of CG height x entry speed.
 plots: $(BUILD)/vdtest
 	rm -rf $(BUILD)/plots && mkdir -p $(BUILD)/plots docs/img
 	$(BUILD)/vdtest run scenarios/iso-slalom-55.yaml -o $(BUILD)/plots/cg-0.67m
@@ -124,21 +124,12 @@ plots: $(BUILD)/vdtest
 	    --label 'CG 0.67 m' --label 'CG 0.90 m' --format png -o $(BUILD)/plots/slalom
 	cp $(BUILD)/plots/slalom/course.png docs/img/slalom-course.png
 	cp $(BUILD)/plots/slalom/trace.png docs/img/slalom-trace.png
-ifneq ($(shell git ls-files src/cli/sweep.c 2>/dev/null),)
 	$(BUILD)/vdtest sweep scenarios/sweeps/cg-height-slalom.yaml -o $(BUILD)/plots/cg-height-slalom
-else
-	mkdir -p $(BUILD)/plots/cg-height-slalom && cd $(BUILD)/plots/cg-height-slalom && \
-	echo 'point,vehicle.cg_height,verdict,reason,max_roll_deg' >results.csv && \
-	for i in $$(seq 0 40); do cg=$$(printf '0.%02d' $$((55 + i))); \
-	    $(CURDIR)/$(BUILD)/vdtest run $(CURDIR)/scenarios/iso-slalom-55.yaml --rate 10 \
-	        --set vehicle.cg_height=$$cg -o p 2>/dev/null; \
-	    sed -n -e 's/^  "verdict": "\(.*\)",$$/\1/p' -e 's/^  "reason": "\(.*\)",$$/\1/p' \
-	        -e 's/^    "max_roll_deg": \([^,]*\),*$$/\1/p' p/summary.json | \
-	    { read v; read r; read m; echo "$$i,$$cg,$$v,\"$$r\",$$m"; } >>results.csv; done
-endif
-	$(BUILD)/vdtest plot $(BUILD)/plots/cg-height-slalom --kpis max_roll_deg --format png \
-	    -o $(BUILD)/plots/cg-sweep
-	cp $(BUILD)/plots/cg-sweep/sweep.png docs/img/cg-height-sweep.png
+	$(BUILD)/vdtest plot $(BUILD)/plots/cg-height-slalom --kpis max_roll_deg --format png
+	cp $(BUILD)/plots/cg-height-slalom/sweep.png docs/img/cg-height-sweep.png
+	$(BUILD)/vdtest sweep scenarios/sweeps/cg-speed-slalom.yaml -o $(BUILD)/plots/cg-speed-slalom
+	$(BUILD)/vdtest plot $(BUILD)/plots/cg-speed-slalom --kpis max_roll_deg --format png
+	cp $(BUILD)/plots/cg-speed-slalom/map.png docs/img/cg-speed-map.png
 	ls -l docs/img
 
 deps:

@@ -134,7 +134,7 @@ do for [fmt in formats] {
     set key outside top center horizontal samplen 1.5 font 'sans,9'
     # the verdict
     unset colorbox
-    set title 'verdict'
+    set title (nk > 0 ? 'verdict' : '')
     plot $t using 1:2:(xh):(yh):(clsrgb[int($3)]) with boxxyerror lc rgb variable notitle, \
         for [c = 1:4] $t using 1:($3 == c ? $2 : NaN) with points pt clspt[c] ps 0.8 \
             lc rgb '#ffffff' notitle, \

@@ -240,7 +240,7 @@ EOF
     [[ "$output" == *"3 independent swept parameters (a, b, c)"* ]]
 }
 
-@test "a real sweep from vdtest sweep" {
+@test "real sweeps from vdtest sweep: 1-D and 2-D" {
     if ! "$VDTEST" sweep --help >/dev/null 2>&1; then
         skip "vdtest sweep is not built yet"
     fi
@@ -252,14 +252,32 @@ grid:
   vehicle.cg_height: {from: 0.60, to: 0.95, step: 0.05}
 EOF
     run "$VDTEST" sweep "$BATS_TEST_TMPDIR/sw/cg.yaml" -o "$BATS_TEST_TMPDIR/sw/out" -j 2
-    [ "$status" -le 1 ]
+    [ "$status" -eq 0 ]
     run "$VDTEST" plot "$BATS_TEST_TMPDIR/sw/out"
     [ "$status" -eq 0 ]
     [[ "$output" != *"arning"* ]]
     png_ok "$BATS_TEST_TMPDIR/sw/out/sweep.png" 1000 800
     svg_ok "$BATS_TEST_TMPDIR/sw/out/sweep.svg" 30
     run svg_text "$BATS_TEST_TMPDIR/sw/out/sweep.svg"
-    [[ "$output" == *"8 points"* && "$output" == *max_roll_deg* && "$output" == *rollover* ]]
+    [[ "$output" == *"cg-plot-test (iso-slalom-55.yaml): 8 points"* ]]
+    [[ "$output" == *max_roll_deg* && "$output" == *rollover* ]]
+    # a 2-D sweep: the map
+    cat >"$BATS_TEST_TMPDIR/sw/cgv.yaml" <<EOF
+name: cg-speed-plot-test
+scenario: $SRC/scenarios/iso-slalom-55.yaml
+grid:
+  vehicle.cg_height: [0.6, 0.9]
+  maneuver.initial_speed: {from: 45 km/h, to: 65 km/h, step: 10 km/h}
+EOF
+    run "$VDTEST" sweep "$BATS_TEST_TMPDIR/sw/cgv.yaml" -o "$BATS_TEST_TMPDIR/sw/out2" -j 2
+    [ "$status" -eq 0 ]
+    run "$VDTEST" plot "$BATS_TEST_TMPDIR/sw/out2" --kpis max_roll_deg
+    [ "$status" -eq 0 ]
+    [[ "$output" != *"arning"* ]]
+    png_ok "$BATS_TEST_TMPDIR/sw/out2/map.png" 800 500
+    svg_ok "$BATS_TEST_TMPDIR/sw/out2/map.svg" 6
+    run svg_text "$BATS_TEST_TMPDIR/sw/out2/map.svg"
+    [[ "$output" == *"maneuver.initial_speed [km/h]"* && "$output" == *"6 points"* ]]
 }
 
 @test "gnuplot missing: a clear message, exit 3, nothing written" {
