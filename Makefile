@@ -33,7 +33,7 @@ TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 EMBED    := $(sort $(wildcard scenarios/*.yaml vehicles/*.yaml))
 DEMO     := scenarios/braking-100-0-abs.yaml
 
-.PHONY: all check unit cli regress golden repro asan clang bench demo plots clean deps format FORCE
+.PHONY: all check unit cli regress golden repro fuzz fuzz-build asan clang bench demo plots clean deps format FORCE
 
 all: $(BUILD)/vdtest
 
@@ -96,6 +96,24 @@ repro:
 	build/O0/vdtest check -q scenarios/*.yaml
 	$(MAKE) BUILD=build/O2 OPT=-O2 build/O2/vdtest
 	build/O2/vdtest check -q scenarios/*.yaml
+
+# Fuzzing the YAML loaders with libFuzzer (clang): FUZZ_TIME seconds
+# (default 60) from the seed corpus of the real files; findings land in
+# build/fuzz/ as crash-*/leak-*/timeout-* files (keep them in
+# tests/fuzz/regressions/ once fixed: tests/cli/fuzz.bats replays them).
+FUZZ_TIME ?= 60
+FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+fuzz-build:
+	$(MAKE) BUILD=build/fuzz CC=clang OPT=-O1 LTO= SAN='$(FUZZ_SAN) -fsanitize=fuzzer-no-link' build/fuzz/fuzz_config
+
+$(BUILD)/fuzz_config: $(OBJ) tests/fuzz/fuzz_config.c
+	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -fsanitize=fuzzer -o $@ tests/fuzz/fuzz_config.c $(OBJ) $(LDLIBS)
+
+fuzz: fuzz-build
+	sh tests/fuzz/seeds.sh build/fuzz/seeds
+	mkdir -p build/fuzz/corpus
+	cd build/fuzz && VDTEST_SRCDIR=$(CURDIR) ./fuzz_config -max_total_time=$(FUZZ_TIME) \
+	    -max_len=65536 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 corpus seeds
 
 asan:
 	$(MAKE) BUILD=build/asan OPT=-O1 LTO= \
