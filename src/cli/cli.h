@@ -65,6 +65,10 @@ void vd_print_error(const vd_error *err);
 vd_status vd_hash_input(const char *path, char out[65], vd_error *err);
 /* 3 significant digits, plain notation, "n/a" for NaN ("36.2", "9.81", "1520"). */
 void vd_fmt_short(char *buf, size_t n, double v);
+/* One "--set PATH=VALUE" of command cmd: ov->path gets a malloc'd copy of
+ * PATH (also in *path_buf, for the caller to free), ov->value points into
+ * arg. 0, or the exit code after a message (usage error / out of memory). */
+int vd_parse_set(const char *cmd, const char *arg, vd_override *ov, char **path_buf);
 /* CPU time of the process [s]. */
 double vd_cpu_now(void);
 /* Does a regular file exist at path? */

@@ -237,22 +237,11 @@ static int parse_args(run_args *a, int argc, char **argv, int *help)
             a->outdir = p.arg;
             break;
         case O_SET: {
-            const char *eq = strchr(p.arg, '=');
-            if (!eq || eq == p.arg)
-                return vd_usage_error("run", "--set '%s': expected PATH=VALUE", p.arg);
             if (a->n_ov >= MAX_OVERRIDES)
                 return vd_usage_error("run", "more than %d --set options", MAX_OVERRIDES);
-            size_t len = (size_t)(eq - p.arg);
-            char *path = malloc(len + 1);
-            if (!path) {
-                fprintf(stderr, "vdtest run: out of memory\n");
-                return VD_EXIT_INTERNAL;
-            }
-            memcpy(path, p.arg, len);
-            path[len] = '\0';
-            a->ov_buf[a->n_ov] = path;
-            a->ov[a->n_ov].path = path;
-            a->ov[a->n_ov].value = eq + 1;
+            int rc = vd_parse_set("run", p.arg, &a->ov[a->n_ov], &a->ov_buf[a->n_ov]);
+            if (rc != 0)
+                return rc;
             a->ov_text[a->n_ov] = p.arg;
             a->n_ov++;
             break;

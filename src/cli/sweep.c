@@ -163,22 +163,11 @@ static int parse_sweep_args(sweep_args *a, int argc, char **argv, int *help)
             a->traces = 1;
             break;
         case S_SET: {
-            const char *eq = strchr(p.arg, '=');
-            if (!eq || eq == p.arg)
-                return vd_usage_error("sweep", "--set '%s': expected PATH=VALUE", p.arg);
             if (a->n_ov >= MAX_SETS)
                 return vd_usage_error("sweep", "more than %d --set options", MAX_SETS);
-            size_t len = (size_t)(eq - p.arg);
-            char *path = malloc(len + 1);
-            if (!path) {
-                fprintf(stderr, "vdtest sweep: out of memory\n");
-                return VD_EXIT_INTERNAL;
-            }
-            memcpy(path, p.arg, len);
-            path[len] = '\0';
-            a->ov_buf[a->n_ov] = path;
-            a->ov[a->n_ov].path = path;
-            a->ov[a->n_ov].value = eq + 1;
+            int rc = vd_parse_set("sweep", p.arg, &a->ov[a->n_ov], &a->ov_buf[a->n_ov]);
+            if (rc != 0)
+                return rc;
             a->ov_text[a->n_ov] = p.arg;
             a->n_ov++;
             break;

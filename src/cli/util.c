@@ -1,5 +1,6 @@
 /* vdtest — helpers shared by the subcommands. */
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -81,4 +82,23 @@ int vd_file_exists(const char *path)
 {
     struct stat sb;
     return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
+}
+
+int vd_parse_set(const char *cmd, const char *arg, vd_override *ov, char **path_buf)
+{
+    const char *eq = strchr(arg, '=');
+    if (!eq || eq == arg)
+        return vd_usage_error(cmd, "--set '%s': expected PATH=VALUE", arg);
+    size_t len = (size_t)(eq - arg);
+    char *path = malloc(len + 1);
+    if (!path) {
+        fprintf(stderr, "vdtest %s: out of memory\n", cmd);
+        return VD_EXIT_INTERNAL;
+    }
+    memcpy(path, arg, len);
+    path[len] = '\0';
+    *path_buf = path;
+    ov->path = path;
+    ov->value = eq + 1;
+    return 0;
 }

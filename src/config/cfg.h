@@ -61,6 +61,14 @@ void cfg_errs_export(cfg_errs *e, vd_errlist *out);
  * scaled to the word's length, case-insensitive equality, or a prefix), or
  * NULL. */
 const char *cfg_suggest(const char *word, const char *const *cand, int n);
+/* "a, b, c" into buf (truncated to len). */
+void cfg_list_names(const char *const *names, int n, char *buf, size_t len);
+/* The message for an unknown key among valid[0..n): "unknown key 'K' in
+ * WHERE (did you mean 'S'?)", else "(valid keys: a, b, c)"; key NULL (a key
+ * that is not a plain name): "WHERE: a key must be a plain name (valid
+ * keys: ...)". Returns the suggestion or NULL. */
+const char *cfg_unknown_key_msg(const char *key, const char *where, const char *const *valid,
+                                int n, char *buf, size_t len);
 int cfg_edit_distance(const char *a, const char *b);
 
 /* ---- YAML tree ------------------------------------------------------------ */

@@ -376,3 +376,32 @@ int cfg_path_resolve(const char *scenario_path, const char *rel, int rel_to_cwd,
     free(joined);
     return r;
 }
+
+void cfg_list_names(const char *const *names, int n, char *buf, size_t len)
+{
+    size_t o = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < n && o < len; i++) {
+        int r = snprintf(buf + o, len - o, "%s%s", i ? ", " : "", names[i]);
+        if (r < 0)
+            break;
+        o += (size_t)r;
+    }
+}
+
+const char *cfg_unknown_key_msg(const char *key, const char *where, const char *const *valid,
+                                int n, char *buf, size_t len)
+{
+    char list[900];
+    cfg_list_names(valid, n, list, sizeof list);
+    if (!key) {
+        snprintf(buf, len, "%s: a key must be a plain name (valid keys: %s)", where, list);
+        return NULL;
+    }
+    const char *s = cfg_suggest(key, valid, n);
+    if (s)
+        snprintf(buf, len, "unknown key '%.80s' in %s (did you mean '%s'?)", key, where, s);
+    else
+        snprintf(buf, len, "unknown key '%.80s' in %s (valid keys: %s)", key, where, list);
+    return s;
+}

@@ -136,18 +136,6 @@ static void key_names(const cfg_table *t, const char **names, int *n)
         names[(*n)++] = t->keys[i].name;
 }
 
-static void list_names(const char *const *names, int n, char *buf, size_t len)
-{
-    size_t o = 0;
-    buf[0] = '\0';
-    for (int i = 0; i < n && o < len; i++) {
-        int r = snprintf(buf + o, len - o, "%s%s", i ? ", " : "", names[i]);
-        if (r < 0)
-            break;
-        o += (size_t)r;
-    }
-}
-
 /* "unknown key 'x' in WHERE (did you mean 'y'?)" or "(valid keys: ...)".
  * Returns the suggested key name (the table's string) or NULL. */
 static const char *unknown_key_text(const cfg_table *t, const char *key, const char *where,
@@ -156,15 +144,7 @@ static const char *unknown_key_text(const cfg_table *t, const char *key, const c
     const char *names[MAX_KEYS] = {0};
     int nn = 0;
     key_names(t, names, &nn);
-    const char *s = cfg_suggest(key, names, nn);
-    if (s) {
-        snprintf(buf, n, "unknown key '%.80s' in %s (did you mean '%s'?)", key, where, s);
-    } else {
-        char list[900];
-        list_names(names, nn, list, sizeof list);
-        snprintf(buf, n, "unknown key '%.80s' in %s (valid keys: %s)", key, where, list);
-    }
-    return s;
+    return cfg_unknown_key_msg(key, where, names, nn, buf, n);
 }
 
 /* ---- scalars --------------------------------------------------------------- */
@@ -452,7 +432,7 @@ static void bind_enum(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
                 return;
             }
         char list[256];
-        list_names(k->enum_names, cnt, list, sizeof list);
+        cfg_list_names(k->enum_names, cnt, list, sizeof list);
         const char *s = memchr(n->text, '\0', n->len)
                             ? NULL
                             : cfg_suggest(n->text, k->enum_names, cnt);
@@ -466,7 +446,7 @@ static void bind_enum(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
     }
     char what[128], list[256];
     cfg_node_describe(n, what, sizeof what);
-    list_names(k->enum_names, cnt, list, sizeof list);
+    cfg_list_names(k->enum_names, cnt, list, sizeof list);
     cfg_bind_error(b, n, "%s: expected one of %s, found %s", path, list, what);
 }
 
@@ -835,7 +815,7 @@ static void bind_man_type(cfg_binder *b, const cfg_key *k, cfg_node *n, void *ba
             names[nn++] = s;
     }
     char list[256];
-    list_names(names, nn, list, sizeof list);
+    cfg_list_names(names, nn, list, sizeof list);
     if (n->kind != CFG_SCALAR || cfg_scalar_is_null(n) || memchr(n->text, '\0', n->len)) {
         char what[128];
         cfg_node_describe(n, what, sizeof what);
@@ -1270,7 +1250,7 @@ static void bind_criteria(cfg_binder *b, const cfg_key *k, cfg_node *n, void *ba
                                     ? NULL
                                     : cfg_suggest(name, kpis, nk);
                 char list[700];
-                list_names(kpis, nk, list, sizeof list);
+                cfg_list_names(kpis, nk, list, sizeof list);
                 if (s)
                     cfg_bind_error(b, e->key,
                                    "%s: unknown KPI '%.80s' for a %s maneuver (did you mean "

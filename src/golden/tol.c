@@ -179,20 +179,10 @@ static const char *const top_keys[] = {"defaults", "signals", "kpis"};
 static void unknown_key(tload *L, const cfg_node *key, const char *where,
                         const char *const *valid, int nvalid)
 {
-    char list[128] = "";
-    for (int i = 0; i < nvalid; i++) {
-        size_t l = strlen(list);
-        snprintf(list + l, sizeof list - l, "%s%s", i ? ", " : "", valid[i]);
-    }
-    if (key->kind != CFG_SCALAR) {
-        terr(L, key, "%s: a key must be a plain name (valid keys: %s)", where, list);
-        return;
-    }
-    const char *s = cfg_suggest(key->text, valid, nvalid);
-    if (s)
-        terr(L, key, "unknown key '%.80s' in %s (did you mean '%s'?)", key->text, where, s);
-    else
-        terr(L, key, "unknown key '%.80s' in %s (valid keys: %s)", key->text, where, list);
+    char msg[1200];
+    cfg_unknown_key_msg(key->kind == CFG_SCALAR ? key->text : NULL, where, valid, nvalid, msg,
+                        sizeof msg);
+    terr(L, key, "%s", msg);
 }
 
 static int is_map(tload *L, const cfg_node *n, const char *where)

@@ -56,20 +56,10 @@ static const char *const range_keys[] = {"from", "to", "step", "count"};
 static void unknown_key(gload *L, const cfg_node *key, const char *where,
                         const char *const *valid, int nvalid)
 {
-    char list[128] = "";
-    for (int i = 0; i < nvalid; i++) {
-        size_t l = strlen(list);
-        snprintf(list + l, sizeof list - l, "%s%s", i ? ", " : "", valid[i]);
-    }
-    if (key->kind != CFG_SCALAR) {
-        gerr(L, key, "%s: a key must be a plain name (valid keys: %s)", where, list);
-        return;
-    }
-    const char *s = cfg_suggest(key->text, valid, nvalid);
-    if (s)
-        gerr(L, key, "unknown key '%.80s' in %s (did you mean '%s'?)", key->text, where, s);
-    else
-        gerr(L, key, "unknown key '%.80s' in %s (valid keys: %s)", key->text, where, list);
+    char msg[1200];
+    cfg_unknown_key_msg(key->kind == CFG_SCALAR ? key->text : NULL, where, valid, nvalid, msg,
+                        sizeof msg);
+    gerr(L, key, "%s", msg);
 }
 
 /* A non-empty text scalar without NUL bytes. */
