@@ -397,8 +397,15 @@ int vd_cmd_run(int argc, char **argv)
         if (strncmp(state, "t=", 2) == 0 && sep)
             state = sep + 4;
         snprintf(reason, sizeof reason, "diverged at t=%.4g s: %s", c->res.fail_time_s, state);
-        fprintf(stderr, "%s: simulation diverged at t=%.4g s: %s; try a smaller --dt\n",
-                c->sc.name, c->res.fail_time_s, state);
+        /* before the first step it is the step check, which names the dt
+         * needed; later every mode the check knows was resolved, so the
+         * parameters are as suspect as the step */
+        fprintf(stderr, "%s: simulation diverged at t=%.4g s: %s; %s\n", c->sc.name,
+                c->res.fail_time_s, state,
+                c->res.fail_time_s > 0.0
+                    ? "the step check found every known mode resolved: check the parameters "
+                      "(too soft, too heavy, too light) or try a smaller --dt"
+                    : "run with a smaller --dt");
         rc = VD_EXIT_INTERNAL;
     } else {
         vd_error_format(&err, reason, sizeof reason);

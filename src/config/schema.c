@@ -591,7 +591,9 @@ static void bind_value(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
 /* ---- vehicle tables ---------------------------------------------------------- */
 typedef vd_tire_params TP;
 static const cfg_key tire_keys[] = {
-    NUM(TP, radius, VD_DIM_LENGTH, R_OC(0, 2)),
+    /* road-vehicle wheels: scooter ~0.2 m to agricultural ~1 m; below 0.1 m
+     * the spin and slip equations of a tire stop meaning anything */
+    NUM(TP, radius, VD_DIM_LENGTH, R_CC(0.1, 2)),
     NUM(TP, width, VD_DIM_LENGTH, R_OC(0, 1)),
     NUM(TP, fz_nom, VD_DIM_FORCE, R_OC(0, 1e6)),
     NUM(TP, cz, VD_DIM_STIFFNESS, R_OC(0, 1e8)),
@@ -700,7 +702,8 @@ static const cfg_key gearbox_keys[] = {
      .count_off = offsetof(GP, n_gears),
      .min_n = 1,
      .max_n = VD_MAX_GEARS},
-    NUM(GP, final_drive, VD_DIM_NONE, R_OC(0, 100)),
+    /* cars 2.5-5, trucks up to ~7, with hub reduction ~12 */
+    NUM(GP, final_drive, VD_DIM_NONE, R_CC(1, 20)),
     NUM(GP, efficiency, VD_DIM_NONE, R_OC(0, 1)),
     NUM(GP, upshift_speed_full, VD_DIM_ANGVEL, ENGINE_SPEED),
     NUM(GP, upshift_speed_light, VD_DIM_ANGVEL, ENGINE_SPEED),

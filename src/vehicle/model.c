@@ -335,6 +335,22 @@ vd_status vd_model_check_step(const vd_model *m, double dt, vd_error *err)
                                 "%.2f > 1); it needs dt <= %.3g ms",
                                 a ? "rear" : "front", w / (2.0 * 3.14159265358979323846),
                                 sp->unsprung_mass, dt * 1e3, dt * w, 1e3 / w);
+        /* the wheel's spin against the tire's longitudinal (tread) stiffness:
+         * omega = sqrt(cx r^2 / I). The 2x2 spin + deflection solve is
+         * linearly implicit, so it never blows up, but a step that does not
+         * resolve this mode damps it numerically and ABS/traction results
+         * then depend on dt (a 0.01 kg*m^2 wheel: ABS peak slip 0.23 at 1 ms,
+         * 0.76 at 0.2 ms). The wheel's own inertia is used (the driveline
+         * share only slows the mode). */
+        const vd_tire_params *tp = &p->tire[a];
+        double ws = tp->radius * sqrt(tp->cx / sp->wheel_inertia);
+        if (dt * ws > 1.0)
+            return vd_error_set(err, VD_ERR_DIVERGED, NULL, 0, 0,
+                                "t=0 s: tires: the %s wheel's spin mode (wheel inertia %.4g kg*m^2 "
+                                "against the tread stiffness %.4g N/m, %.0f Hz) is not resolved "
+                                "at dt = %.4g ms (dt*omega = %.2f > 1); it needs dt <= %.3g ms",
+                                a ? "rear" : "front", sp->wheel_inertia, tp->cx,
+                                ws / (2.0 * 3.14159265358979323846), dt * 1e3, dt * ws, 1e3 / ws);
     }
     return VD_OK;
 }

@@ -263,6 +263,45 @@ vd_status vd_vehicle_check(const vd_vehicle_params *p, vd_error *err)
     if (!(hs > 0.05))
         FAIL("vehicle.cg_height: %.4g m puts the sprung-mass CG at %.4g m, below the wheel "
              "centres' reach; raise cg_height", p->cg_height, hs);
+    /* the sprung body's inertia tensor (roll/yaw block) must be positive
+     * definite, else the mass matrix cannot be factorised at the first step */
+    const vd_inertia_params *in = &p->inertia;
+    if (!(in->xz * in->xz < in->roll * in->yaw))
+        FAIL("vehicle.inertia.xz: %.4g kg*m^2 makes the inertia tensor indefinite "
+             "(|xz| must stay below sqrt(roll*yaw) = %.4g kg*m^2)",
+             in->xz, sqrt(in->roll * in->yaw));
+    for (int a = 0; a < 2; a++) {
+        const char *ax = a ? "rear" : "front";
+        const vd_tire_params *t = &p->tire[a];
+        /* static wheel load of this axle's wheels */
+        double lever = a ? p->cg_to_front_axle : p->wheelbase - p->cg_to_front_axle;
+        double fz0 = 0.5 * p->mass * 9.81 * lever / p->wheelbase;
+        /* a tire deflects 15-25 mm at its static load (~16 % of the section
+         * height); beyond 20 % of the radius it is flat: the car is too heavy
+         * for it (and the carrier would leave its physical range) */
+        if (!(fz0 / t->cz <= 0.2 * t->radius))
+            FAIL("vehicle.tires.%s.cz: the static wheel load %.4g N deflects the tire %.4g m, "
+                 "more than 20 %% of its radius (%.4g m): the tire cannot carry this car",
+                 ax, fz0, fz0 / t->cz, 0.2 * t->radius);
+        /* the same for the tread under the peak friction force */
+        double fxp = t->fxm_1 * fz0, fyp = t->fym_1 * fz0;
+        if (!(fxp / t->cx <= 0.2 * t->radius))
+            FAIL("vehicle.tires.%s.cx: the peak longitudinal force at the static load (%.4g N) "
+                 "deflects the tread %.4g m, more than 20 %% of the radius (%.4g m)",
+                 ax, fxp, fxp / t->cx, 0.2 * t->radius);
+        if (!(fyp / t->cy <= 0.2 * t->radius))
+            FAIL("vehicle.tires.%s.cy: the peak lateral force at the static load (%.4g N) "
+                 "deflects the tread %.4g m, more than 20 %% of the radius (%.4g m)",
+                 ax, fyp, fyp / t->cy, 0.2 * t->radius);
+        /* TMeasy's characteristic is given at fz_nom and 2 fz_nom and
+         * extrapolated; the load laws are checked up to 3 fz_nom above, and
+         * dynamic loads reach twice the static one: keep the static load in
+         * [0.25, 1.5] fz_nom */
+        if (!(fz0 >= 0.25 * t->fz_nom && fz0 <= 1.5 * t->fz_nom))
+            FAIL("vehicle.tires.%s.fz_nom: the static wheel load %.4g N is %.3g x fz_nom; the "
+                 "characteristic is extrapolated too far (keep it within 0.25-1.5 x fz_nom)",
+                 ax, fz0, fz0 / t->fz_nom);
+    }
     for (int a = 0; a < 2; a++) {
         vd_status st = check_tire(&p->tire[a], a ? "rear" : "front", err);
         if (st != VD_OK)

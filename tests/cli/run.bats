@@ -247,7 +247,8 @@ for line in sys.stdin:
         rm -rf d
     done
     [ -n "$diverged" ] || skip "no configuration diverged (the model got more robust)"
-    [[ "$stderr" =~ ^braking-100-0-abs:\ simulation\ diverged\ at\ t=[0-9.]+\ s:\ .+\;\ try\ a\ smaller\ --dt$ ]]
+    # refused by the step check before the first step: it names the step
+    [[ "$stderr" =~ ^braking-100-0-abs:\ simulation\ diverged\ at\ t=0\ s:\ .+needs\ dt\ \<=\ [0-9.]+\ ms\;\ run\ with\ a\ smaller\ --dt$ ]]
     [ ! -e d/trace.csv.gz ]
     [ -z "$(find d -name '*.tmp.*')" ]
     [ "$(json d/summary.json 'j["verdict"]')" = error ]
@@ -292,6 +293,35 @@ PY
     run "$VDTEST" run "$SRC/scenarios/step-steer-80.yaml" -o "$BATS_TEST_TMPDIR/d"
     [ "$status" -eq 0 ]
     [ ! -e "$c" ]
+}
+
+@test "a wheel too light for the step: exit 3 before the run, with the step it needs" {
+    run "$VDTEST" run "$BRAKING" --set vehicle.suspension.front.wheel_inertia=0.01 -o "$BATS_TEST_TMPDIR/w"
+    [ "$status" -eq 3 ]
+    # spin against the tread: omega = r sqrt(cx / I) = 0.316 sqrt(207e3 / 0.01)
+    # = 1438 rad/s: dt omega = 1.44 at 1 ms; dt <= 1/omega = 0.696 ms
+    [[ "$output" == *"front wheel's spin mode"*"dt*omega = 1.44 > 1"*"needs dt <= 0.696 ms"* ]]
+    [ ! -e "$BATS_TEST_TMPDIR/w/trace.csv.gz" ]
+    run "$VDTEST" run "$BRAKING" --set vehicle.suspension.front.wheel_inertia=0.01 --dt 0.5ms -o "$BATS_TEST_TMPDIR/w"
+    [ "$status" -eq 0 ] || [ "$status" -eq 1 ]
+    [ -f "$BATS_TEST_TMPDIR/w/trace.csv.gz" ]
+}
+
+@test "parameters no car can have are refused at their key, not left to diverge" {
+    # each of these ran before and diverged mid-run (or at the first step)
+    # with a misleading "smaller --dt" hint; now the loader names the key
+    for set in "vehicle.inertia.xz=1e7:inertia tensor indefinite" \
+               "vehicle.tires.front.cz=1e4:the tire cannot carry this car" \
+               "vehicle.tires.rear.cx=1e4:deflects the tread" \
+               "vehicle.tires.front.cy=1e4:deflects the tread" \
+               "vehicle.tires.front.fz_nom=100:extrapolated too far" \
+               "vehicle.tires.front.radius=1e-3:must be >= 0.1 m" \
+               "vehicle.powertrain.gearbox.final_drive=100:must be <= 20"; do
+        run --separate-stderr "$VDTEST" run "$BRAKING" --set "${set%%:*}" -o "$BATS_TEST_TMPDIR/p"
+        [ "$status" -eq 2 ] || { echo "$set: exit $status"; false; }
+        [[ "$stderr" == "--set ${set%%=*}="*"${set#*:}"* ]] || { echo "$set: $stderr"; false; }
+        [ ! -e "$BATS_TEST_TMPDIR/p" ]
+    done
 }
 
 @test "damping too strong for the step: exit 3 before the run, with the step it needs" {

@@ -43,6 +43,21 @@ TEST(model_step_size_check)
     CHECK_MSG(strstr(err.msg, "needs dt <=") != NULL, "message: %s", err.msg);
 }
 
+/* wheel spin against the tread stiffness: omega = r sqrt(cx / I); the
+ * implicit solve stays bounded past dt*omega = 1 but no longer resolves the
+ * mode, so the check refuses the step there */
+TEST(model_wheel_spin_mode_check)
+{
+    vd_error err;
+    CHECK(setup(0.0, &err) == VD_OK);
+    P.suspension[1].wheel_inertia = 0.02;
+    double w = P.tire[1].radius * sqrt(P.tire[1].cx / 0.02);
+    CHECK(vd_model_check_step(&M, 0.99 / w, &err) == VD_OK);
+    CHECK(vd_model_check_step(&M, 1.01 / w, &err) == VD_ERR_DIVERGED);
+    CHECK_MSG(strstr(err.msg, "rear wheel's spin mode") != NULL, "message: %s", err.msg);
+    CHECK_MSG(strstr(err.msg, "needs dt <=") != NULL, "message: %s", err.msg);
+}
+
 TEST(model_nan_guard_names_the_state)
 {
     vd_error err;
