@@ -33,7 +33,7 @@ TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 EMBED    := $(sort $(wildcard scenarios/*.yaml vehicles/*.yaml))
 DEMO     := scenarios/braking-100-0-abs.yaml
 
-.PHONY: all check unit cli regress golden repro fuzz fuzz-build asan clang bench demo plots clean deps format FORCE
+.PHONY: all check unit cli regress golden repro fuzz fuzz-build asan valgrind clang bench demo plots clean deps format FORCE
 
 all: $(BUILD)/vdtest
 
@@ -119,12 +119,32 @@ asan:
 	$(MAKE) BUILD=build/asan OPT=-O1 LTO= \
 	    SAN='-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer' check
 
+# The whole suite under valgrind memcheck: the C tests, the CLI suite and the
+# regression suite, every vdtest process (forked workers and re-exec'd check
+# jobs included) with its own log; any error or leak (definite, indirect,
+# possible) fails. Uses the main build (optimised, with -g), as shipped.
+VALGRIND = valgrind -q --error-exitcode=99 --leak-check=full \
+	--show-leak-kinds=definite,indirect,possible --errors-for-leak-kinds=definite,indirect,possible
+valgrind: $(BUILD)/vdtest $(BUILD)/vdtest-tests
+	rm -rf $(BUILD)/valgrind && mkdir -p $(BUILD)/valgrind
+	VDTEST_SRCDIR=$(CURDIR) VDTEST_UNDER_VALGRIND=1 $(VALGRIND) \
+	    --log-file=$(BUILD)/valgrind/unit.%p.log $(BUILD)/vdtest-tests
+	VDTEST=$(CURDIR)/tests/valgrind/vdtest-vg VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest \
+	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind bats tests/cli
+	VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind \
+	    tests/valgrind/vdtest-vg check -q scenarios/*.yaml
+	sh tests/valgrind/check-logs.sh $(BUILD)/valgrind
+
 # The same tree built and tested with clang (warnings are errors there too).
 clang:
 	$(MAKE) BUILD=build/clang CC=clang check
 
+# Real-time factors (medians), then where a step's instructions go, by
+# module, from callgrind on the same binary (tests/bench/profile.py).
 bench: $(BUILD)/vdtest
 	$(BUILD)/vdtest bench
+	python3 tests/bench/profile.py $(BUILD)/vdtest scenarios/iso-slalom-55.yaml \
+	    scenarios/iso3888-1-dlc-80.yaml scenarios/braking-100-0-abs.yaml
 
 demo: $(BUILD)/vdtest
 	$(BUILD)/vdtest run

@@ -27,13 +27,16 @@ static const char usage_text[] =
     "directory that is removed afterwards) and N times without a trace, and print\n"
     "per scenario: simulated time, median CPU time per run with min and max,\n"
     "median real-time factor (simulated s / CPU s), CPU ns per integration step,\n"
-    "and the trace's share of the CPU time. Single-threaded; pins nothing.\n"
+    "the trace's share of the CPU time, and the set-up cost (loading and validating\n"
+    "the YAML files; model set-up and the trace file's open/close). Single-threaded;\n"
+    "pins nothing.\n"
     "\n"
     "Options:\n"
     "  -n, --runs N       runs per scenario and variant (default 20)\n"
     "  --scenario FILE    scenario to time (repeatable; default\n"
     "                     scenarios/step-steer-80.yaml, braking-100-0-abs.yaml,\n"
-    "                     iso-slalom-55.yaml and iso3888-1-dlc-80.yaml, or the\n"
+    "                     iso-slalom-55.yaml, iso3888-1-dlc-80.yaml and\n"
+    "                     accel-full-throttle.yaml, or the\n"
     "                     embedded copies when those are not found from the\n"
     "                     current directory)\n"
     "  -h, --help         show this help\n";
@@ -48,7 +51,8 @@ static const vd_opt opts[] = {
 
 static const char *const default_scenarios[] = {
     "scenarios/step-steer-80.yaml", "scenarios/braking-100-0-abs.yaml",
-    "scenarios/iso-slalom-55.yaml", "scenarios/iso3888-1-dlc-80.yaml"};
+    "scenarios/iso-slalom-55.yaml", "scenarios/iso3888-1-dlc-80.yaml",
+    "scenarios/accel-full-throttle.yaml"};
 #define N_DEFAULT ((int)(sizeof default_scenarios / sizeof default_scenarios[0]))
 
 typedef struct stats {
@@ -194,6 +198,17 @@ int vd_cmd_bench(int argc, char **argv)
             rc = VD_EXIT_USAGE;
             goto cleanup;
         }
+        /* set-up: parse + validate the scenario and its vehicle */
+        for (int r = 0; r < nruns; r++) {
+            double c0 = vd_cpu_now();
+            if (vd_config_load(scen[i], NULL, 0, sc, veh, errs) != VD_OK) {
+                vd_print_errors(errs);
+                rc = VD_EXIT_USAGE;
+                goto cleanup;
+            }
+            cpu_no[r] = vd_cpu_now() - c0;
+        }
+        stats load_s = stats_of(cpu_no, nruns);
         double rate = BENCH_RATE;
         if (rate * sc->simulation.dt > 1.0)
             rate = 1.0 / sc->simulation.dt;
@@ -218,7 +233,11 @@ int vd_cmd_bench(int argc, char **argv)
         stats with_s = stats_of(cpu_tr, nruns), without_s = stats_of(cpu_no, nruns);
         print_row(sc->name, sim, steps, with_s);
         print_row("  without trace", sim, steps, without_s);
-        print_row("  whole call, with trace", sim, steps, stats_of(cpu_whole, nruns));
+        stats whole_s = stats_of(cpu_whole, nruns);
+        print_row("  whole call, with trace", sim, steps, whole_s);
+        printf("  set-up: load + validate YAML %.3f ms, model set-up + trace open/close "
+               "%.3f ms\n",
+               load_s.median * 1e3, (whole_s.median - with_s.median) * 1e3);
         printf("  trace share of CPU: %.0f %%\n",
                with_s.median > 0 ? 100.0 * (with_s.median - without_s.median) / with_s.median
                                  : 0.0);
