@@ -472,8 +472,10 @@ static int load_tree(loader *l, const char *path, int fi, cfg_binder *atb, const
         char abs[1100];
         abs_path(path, abs, sizeof abs);
         char why[256];
+        /* whole-file problems are reported at 1:1, so that every error
+         * about a file's contents reads FILE:LINE:COL: */
         if (r == SRC_TOO_LARGE) {
-            cfg_errs_add(&l->errs, fi, 0, 0, "file too large (%lld bytes or more; at most %ld)",
+            cfg_errs_add(&l->errs, fi, 1, 1, "file too large (%lld bytes or more; at most %ld)",
                          size, CFG_MAX_FILE_BYTES);
             return -1;
         }
@@ -498,7 +500,7 @@ static int load_tree(loader *l, const char *path, int fi, cfg_binder *atb, const
         return -1;
     if (!t->root || cfg_scalar_is_null(t->root)) {
         cfg_tree_free(t);
-        cfg_errs_add(&l->errs, fi, 0, 0, "empty document (expected a mapping)");
+        cfg_errs_add(&l->errs, fi, 1, 1, "empty document (expected a mapping)");
         return -1;
     }
     if (t->root->kind != CFG_MAP) {
@@ -542,8 +544,8 @@ static void report_vehicle_check(cfg_binder *b, const cfg_node *root, const vd_e
     const cfg_node *n = k[0] ? cfg_tree_lookup(root, k) : NULL;
     if (n)
         cfg_bind_error(b, n, "%s", msg);
-    else
-        cfg_errs_add(b->errs, b->file, 0, 0, "%s", msg);
+    else /* a key that is not in the file: at the top-level mapping */
+        cfg_bind_error(b, root, "%s", msg);
 }
 
 /* Load, override, bind and check the vehicle file at path. */
@@ -635,9 +637,10 @@ vd_status vd_config_validate_file(const char *path, vd_errlist *errs)
         return finish(&l, errs);
     int scenario = cfg_map_find(t.root, "maneuver") || cfg_map_find(t.root, "vehicle");
     int vehicle = cfg_map_find(t.root, "mass") || cfg_map_find(t.root, "wheelbase");
+    int root_line = t.root->line, root_col = t.root->col;
     cfg_tree_free(&t);
     if (!scenario && !vehicle) {
-        cfg_errs_add(&l.errs, fi, 0, 0,
+        cfg_errs_add(&l.errs, fi, root_line, root_col,
                      "cannot tell whether this is a vehicle or a scenario file (no 'maneuver' "
                      "or 'mass' key)");
         return finish(&l, errs);

@@ -594,7 +594,7 @@ vd_status vd_sweep_parse(const char *text, size_t len, const char *path, vd_swee
     if (cfg_tree_parse(text, len, &L.errs, L.fi, -1, &tree) == 0) {
         const cfg_node *root = tree.root;
         if (!root || cfg_scalar_is_null(root)) {
-            cfg_errs_add(&L.errs, L.fi, 0, 0,
+            cfg_errs_add(&L.errs, L.fi, 1, 1,
                          "empty document (expected a sweep: name, scenario, grid and/or zip)");
         } else if (root->kind != CFG_MAP) {
             char what[96];
@@ -721,7 +721,7 @@ vd_status vd_sweep_load(const char *path, vd_sweep *sw, vd_errlist *errs)
         if (en)
             vd_error_set(&errs->e[0], VD_ERR_INPUT, path, 0, 0, "%s: %s", why, strerror(en));
         else
-            vd_error_set(&errs->e[0], VD_ERR_INPUT, path, 0, 0, "%s (at most %ld bytes)", why,
+            vd_error_set(&errs->e[0], VD_ERR_INPUT, path, 1, 1, "%s (at most %ld bytes)", why,
                          CFG_MAX_FILE_BYTES);
         return VD_ERR_INPUT;
     }

@@ -68,8 +68,8 @@ bad.yaml:8:1: duplicate key 'mass' (first at 2:1)"
     run --separate-stderr "$VDTEST" validate empty.yaml what.yaml
     [ "$status" -eq 2 ]
     [ "${#stderr_lines[@]}" -eq 2 ]
-    [ "${stderr_lines[0]}" = "empty.yaml: empty document (expected a mapping)" ]
-    [ "${stderr_lines[1]}" = "what.yaml: cannot tell whether this is a vehicle or a scenario file (no 'maneuver' or 'mass' key)" ]
+    [ "${stderr_lines[0]}" = "empty.yaml:1:1: empty document (expected a mapping)" ]
+    [ "${stderr_lines[1]}" = "what.yaml:1:1: cannot tell whether this is a vehicle or a scenario file (no 'maneuver' or 'mass' key)" ]
 }
 
 @test "config: binary garbage and non-UTF-8 text" {
@@ -97,5 +97,5 @@ bad.yaml:8:1: duplicate key 'mass' (first at 2:1)"
     [ "$SECONDS" -le 2 ]
     [[ "${stderr_lines[0]}" == "bomb.yaml:5:"*"too many YAML nodes (more than 100000"* ]]
     [ "${stderr_lines[1]}" = "deep.yaml:1:35: nesting deeper than 32 levels of mappings and lists" ]
-    [ "${stderr_lines[2]}" = "huge.yaml: file too large (104857600 bytes or more; at most 1048576)" ]
+    [ "${stderr_lines[2]}" = "huge.yaml:1:1: file too large (104857600 bytes or more; at most 1048576)" ]
 }

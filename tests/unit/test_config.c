@@ -783,16 +783,16 @@ TEST(config_empty_and_truncated)
     vd_status st = load_vehicle_text(f, "empty.yaml", "", &p);
     CHECK(st == VD_ERR_INPUT);
     CHECK(f->errs.n == 1);
-    EXPECT_ERR(f->errs, p, 0, 0, "empty document (expected a mapping)");
+    EXPECT_ERR(f->errs, p, 1, 1, "empty document (expected a mapping)");
     vd_error_format(&f->errs.e[0], f->buf, sizeof f->buf);
     char want[1200];
-    snprintf(want, sizeof want, "%s: empty document (expected a mapping)", p);
+    snprintf(want, sizeof want, "%s:1:1: empty document (expected a mapping)", p);
     CHECK_MSG(strcmp(f->buf, want) == 0, "got '%s'", f->buf);
 
     memset(&f->errs, 0, sizeof f->errs);
     st = load_vehicle_text(f, "comments.yaml", "# only a comment\n\n---\n", &p);
     CHECK(st == VD_ERR_INPUT);
-    EXPECT_ERR(f->errs, p, 0, 0, "empty document (expected a mapping)");
+    EXPECT_ERR(f->errs, p, 1, 1, "empty document (expected a mapping)");
 
     /* cut in a flow list */
     memset(&f->errs, 0, sizeof f->errs);
@@ -939,11 +939,11 @@ TEST(config_huge_file)
     double dt = now_s() - t0;
     CHECK(st == VD_ERR_INPUT);
     CHECK_MSG(dt < 0.05, "took %.3f s", dt);
-    EXPECT_ERR(f->errs, p, 0, 0, "file too large (104857600 bytes or more; at most 1048576)");
+    EXPECT_ERR(f->errs, p, 1, 1, "file too large (104857600 bytes or more; at most 1048576)");
     /* validate takes the same path */
     memset(&f->errs, 0, sizeof f->errs);
     CHECK(vd_config_validate_file(p, &f->errs) == VD_ERR_INPUT);
-    EXPECT_ERR(f->errs, p, 0, 0, "file too large");
+    EXPECT_ERR(f->errs, p, 1, 1, "file too large");
     /* a stream that is not a regular file stops at the limit */
     if (access("/dev/zero", R_OK) == 0) {
         memset(&f->errs, 0, sizeof f->errs);
@@ -951,7 +951,7 @@ TEST(config_huge_file)
         st = vd_config_load_vehicle("/dev/zero", NULL, 0, &f->veh, &f->errs);
         CHECK(st == VD_ERR_INPUT);
         CHECK(now_s() - t0 < 0.5);
-        EXPECT_ERR(f->errs, "/dev/zero", 0, 0, "file too large (1048577 bytes or more");
+        EXPECT_ERR(f->errs, "/dev/zero", 1, 1, "file too large (1048577 bytes or more");
     }
     /* just below the limit is read (and then judged as YAML) */
     memset(&f->errs, 0, sizeof f->errs);
@@ -1235,7 +1235,7 @@ TEST(config_validate_file)
     EXPECT_ERR(f->errs, bp, 8, 3, "unknown KPI 'bogus_kpi'");
     const char *np = write_text("neither.yaml", "name: x\nfoo: 1\n");
     CHECK(vd_config_validate_file(np, &f->errs) == VD_ERR_INPUT);
-    EXPECT_ERR(f->errs, np, 0, 0, "cannot tell whether this is a vehicle or a scenario file (no 'maneuver' or 'mass' key)");
+    EXPECT_ERR(f->errs, np, 1, 1, "cannot tell whether this is a vehicle or a scenario file (no 'maneuver' or 'mass' key)");
     const char *wp = write_text("wb.yaml", "name: x\nwheelbase: 2.6\n");
     CHECK(vd_config_validate_file(wp, &f->errs) == VD_ERR_INPUT);
     EXPECT_ERR(f->errs, wp, 1, 1, "missing required key 'mass' in vehicle");
