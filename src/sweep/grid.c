@@ -609,7 +609,16 @@ vd_status vd_sweep_parse(const char *text, size_t len, const char *path, vd_swee
                 if (cfg_scalar_is(e->key, "name")) {
                     name = e->key;
                     const char *t;
-                    if (text_scalar(&L, e->val, "name", &t) == 0)
+                    /* the name goes into the manifest, which holds at most
+                     * sizeof name - 1 bytes of it: longer, and the sweep
+                     * would write a manifest it cannot read back */
+                    size_t max = sizeof ((vd_sweep_manifest *)0)->name - 1;
+                    if (text_scalar(&L, e->val, "name", &t) != 0)
+                        ;
+                    else if (strlen(t) > max)
+                        gerr(&L, e->val, "name: too long (%zu bytes; at most %zu)", strlen(t),
+                             max);
+                    else
                         sw->name = xstrdup(&L, t);
                 } else if (cfg_scalar_is(e->key, "description")) {
                     const char *t;

@@ -440,3 +440,19 @@ grid: {vehicle.mass: [1500]}"
     # the bar is cleared before the closing line
     grep -q "$(printf '\r\033\\[Klong: 40 points')" tty.log
 }
+
+@test "a sweep name longer than its manifest holds is refused at its line; an empty sweep at 1:1" {
+    cd "$BATS_TEST_TMPDIR"
+    long=$(printf 'x%.0s' $(seq 300))
+    printf 'name: %s\nscenario: %s\ngrid:\n  vehicle.mass: [1500, 1600]\n' "$long" \
+        "$SRC/scenarios/step-steer-80.yaml" >long-name.yaml
+    run --separate-stderr "$VDTEST" sweep long-name.yaml -o o -j 1
+    [ "$status" -eq 2 ]
+    [ "$stderr" = "long-name.yaml:1:7: name: too long (300 bytes; at most 255)" ]
+    [ ! -e o ]
+    printf '# nothing but a comment\n' >empty.yaml
+    run --separate-stderr "$VDTEST" sweep empty.yaml -o o -j 1
+    [ "$status" -eq 2 ]
+    [ "$stderr" = "empty.yaml:1:1: empty document (expected a sweep: name, scenario, grid and/or zip)" ]
+    [ ! -e o ]
+}
