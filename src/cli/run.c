@@ -368,6 +368,11 @@ int vd_cmd_run(int argc, char **argv)
         goto cleanup;
     }
 
+    /* nor would a trace of an earlier run: a run that ends before its
+     * trace (a sine with dwell whose slowly increasing steer never reaches
+     * 0.3 g) must not leave it looking like this run's */
+    if (unlink(c->trace_path) != 0 && errno != ENOENT)
+        fprintf(stderr, "%s: cannot remove stale trace: %s\n", c->trace_path, strerror(errno));
     vd_run_options ro = {c->trace_path, fmt, rate, dt, c->course_path};
     st = vd_run(&c->sc, &c->veh, &ro, &c->res, &err);
     /* a trace of the other format from an earlier run would not belong to
@@ -377,7 +382,9 @@ int vd_cmd_run(int argc, char **argv)
 
     if (st == VD_OK) {
         const char *verdict = c->res.verdict == VD_PASS ? "pass" : "fail";
-        if (write_summary(c, &a, verdict, c->res.reason, dt, rate, fmt, 1, &err) != VD_OK) {
+        int have_trace = access(c->trace_path, F_OK) == 0;
+        if (write_summary(c, &a, verdict, c->res.reason, dt, rate, fmt, have_trace, &err) !=
+            VD_OK) {
             vd_print_error(&err);
             rc = VD_EXIT_INTERNAL;
             goto cleanup;

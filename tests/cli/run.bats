@@ -304,3 +304,19 @@ PY
     run "$VDTEST" run "$SRC/scenarios/step-steer-80.yaml" --set vehicle.tires.front.dz=1e5 --dt 0.4ms -o "$BATS_TEST_TMPDIR/dz"
     [ "$status" -eq 0 ] || [ "$status" -eq 1 ]
 }
+
+@test "a run that ends before its trace says trace: null and leaves no trace (not an earlier run's)" {
+    copy_inputs
+    # at 0 km/h the slowly increasing steer never reaches 0.3 g: the sine
+    # with dwell (the traced part) never runs
+    sed 's/^  initial_speed:.*/  initial_speed: 0 km\/h/' scenarios/sine-with-dwell.yaml >scenarios/sis-0.yaml
+    mkdir -p o
+    echo 'timer,stale' | gzip >o/trace.csv.gz
+    run --separate-stderr "$VDTEST" run scenarios/sis-0.yaml --set simulation.duration=3s -o o
+    [ "$status" -eq 1 ]
+    [[ "$stderr" == *"never reached 0.3 g"* ]]
+    [ ! -e o/trace.csv.gz ]
+    [ ! -e o/trace.csv ]
+    [ "$(json o/summary.json 'j["trace"]')" = "None" ]
+    [ "$(json o/summary.json 'j["verdict"]')" = "fail" ]
+}
