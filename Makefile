@@ -33,7 +33,7 @@ TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 EMBED    := $(sort $(wildcard scenarios/*.yaml vehicles/*.yaml))
 DEMO     := scenarios/braking-100-0-abs.yaml
 
-.PHONY: all check unit cli regress golden repro fuzz fuzz-build asan clang bench demo plots clean deps format FORCE
+.PHONY: all check unit cli badinput regress golden repro fuzz fuzz-build asan clang bench demo plots clean deps format FORCE
 
 all: $(BUILD)/vdtest
 
@@ -75,13 +75,28 @@ $(BUILD)/obj/gen/embedded.o: $(BUILD)/gen/embedded.c
 # Every test: unit + physics validation (C), the CLI (bats), the regression
 # suite against golden/ and, in the main build, the same suite at -O0 and
 # -O2 (the goldens hold for any optimisation level).
-check: unit cli regress $(if $(filter build,$(BUILD)),repro)
+check: unit cli badinput regress $(if $(filter build,$(BUILD)),repro)
 
 unit: $(BUILD)/vdtest-tests
 	VDTEST_SRCDIR=$(CURDIR) $(BUILD)/vdtest-tests $(T)
 
 cli: $(BUILD)/vdtest
 	VDTEST=$(CURDIR)/$(BUILD)/vdtest bats tests/cli
+
+# The generated bad-input suite: every key of vehicles/, scenarios/ and
+# scenarios/sweeps/ mutated (wrong type, non-physical, NaN/Inf, removed,
+# duplicated, misspelt, unknown keys added) plus hostile whole files, each
+# through the real CLI: exit 2 with FILE:LINE:COL and no output, or a run
+# with finite outputs. VDTEST_WRAP='valgrind -q --error-exitcode=99' runs
+# every invocation under a wrapper (see tests/badinput/badinput.c).
+# The generator is a test tool, not code under test: built without the
+# sanitizers of an asan build (the binary it drives has them).
+$(BUILD)/badinput: tests/badinput/badinput.c Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CSTD) -O2 $(WARN) -g -o $@ $< -lyaml -lz -lm
+
+badinput: $(BUILD)/vdtest $(BUILD)/badinput
+	VDTEST=$(CURDIR)/$(BUILD)/vdtest $(BUILD)/badinput $(CURDIR)
 
 # The regression suite: every scenario against its golden (vdtest check).
 regress: $(BUILD)/vdtest
