@@ -1,5 +1,7 @@
 /* vdtest — entry point: one table of subcommands, dispatch, global help and
  * --version. Each subcommand lives in src/cli/ and parses its own options. */
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -37,8 +39,9 @@ static void usage(FILE *f)
     for (size_t i = 0; i < N_COMMANDS; i++)
         fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
     fputs("\n"
-          "Exit codes: 0 pass, 1 verdict fail, 2 bad input or usage,\n"
-          "            3 internal error or the simulation diverged.\n"
+          "Exit codes: 0 pass, 1 verdict fail, 2 bad input or usage or an unusable\n"
+          "            output directory, 3 internal error, a failed write (disk full)\n"
+          "            or the simulation diverged.\n"
           "Run 'vdtest COMMAND --help' for a command's options.\n",
           f);
 }
@@ -53,6 +56,13 @@ static const struct command *find(const char *name)
 
 int main(int argc, char **argv)
 {
+    /* Over a file size limit (RLIMIT_FSIZE, `ulimit -f`) the kernel sends
+     * SIGXFSZ, whose default action kills the process with a core dump and
+     * leaves its temporary files behind. Ignored, the write fails with EFBIG
+     * and the error path runs: the temporary is removed, the path reported,
+     * exit 3. Inherited by the sweep's workers and by the runs of check and
+     * golden. */
+    signal(SIGXFSZ, SIG_IGN);
     if (argc < 2) {
         usage(stderr);
         return VD_EXIT_USAGE;
@@ -87,5 +97,18 @@ int main(int argc, char **argv)
         usage(stderr);
         return VD_EXIT_USAGE;
     }
-    return c->fn(argc - 1, argv + 1);
+    int rc = c->fn(argc - 1, argv + 1);
+    /* what went to stdout (reports, lists of files) must have arrived */
+    int bad = ferror(stdout), e = 0;
+    if (fflush(stdout) != 0) {
+        bad = 1;
+        e = errno;
+    }
+    if (bad) {
+        fprintf(stderr, "vdtest %s: cannot write the standard output%s%s\n", a, e ? ": " : "",
+                e ? strerror(e) : "");
+        if (rc == VD_EXIT_PASS || rc == VD_EXIT_FAIL)
+            rc = VD_EXIT_INTERNAL;
+    }
+    return rc;
 }

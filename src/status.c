@@ -20,6 +20,8 @@ const char *vd_status_name(vd_status s)
         return "simulation diverged";
     case VD_ERR_INTERNAL:
         return "internal error";
+    case VD_ERR_OUTPUT:
+        return "output location unusable";
     }
     return "unknown status";
 }

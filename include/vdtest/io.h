@@ -66,7 +66,8 @@ void vd_json_null(vd_json *j, const char *key);
  * any avail >= 4 is safe: a NUL is never a continuation byte. */
 int vd_utf8_decode(const unsigned char *s, size_t avail, unsigned *cp);
 
-/* Write data to path atomically (tmp + fsync + rename). */
+/* Write data to path atomically (tmp + fsync + rename); on any failure the
+ * temporary is removed and nothing is left under path. */
 vd_status vd_write_file_atomic(const char *path, const void *data, size_t n, vd_error *err);
 
 /* SHA-256 of a file as 64 lowercase hex chars + NUL. */
@@ -75,7 +76,23 @@ void vd_sha256(const void *data, size_t n, uint8_t out[32]);
 /* SHA-256 of a buffer as 64 lowercase hex chars + NUL (embedded files). */
 void vd_sha256_hex(const void *data, size_t n, char out[65]);
 
-/* mkdir -p. */
+/* mkdir -p. VD_ERR_OUTPUT when the place is unusable (a component is a
+ * regular file, read-only or pseudo file system, no permission), VD_ERR_IO
+ * otherwise (no space, I/O error): see output.c for the exit-code policy. */
 vd_status vd_mkdir_p(const char *dir, vd_error *err);
+
+/* The status of a creation (mkdir, open, rename) that failed with errno e:
+ * VD_ERR_OUTPUT for a place that cannot be used, VD_ERR_IO otherwise. */
+vd_status vd_create_status(int e);
+
+/* An output directory before any work: mkdir -p, then create and remove a
+ * file in it ("DIR/.vdtest-probe.tmp.PID"), so that a place that takes no
+ * files (/proc, a read-only mount) is refused at once with exit 2 rather
+ * than after a run. Statuses as vd_mkdir_p. */
+vd_status vd_output_dir(const char *dir, vd_error *err);
+
+/* The same for one output file written at the end of a command (a report):
+ * PATH is not a directory and its directory takes new files. */
+vd_status vd_output_file_check(const char *path, vd_error *err);
 
 #endif

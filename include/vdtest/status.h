@@ -11,7 +11,9 @@ typedef enum vd_status {
     VD_ERR_USAGE = -2,    /* command line is wrong (exit 2) */
     VD_ERR_IO = -3,       /* file could not be read/written (exit 2 read, 3 write) */
     VD_ERR_DIVERGED = -4, /* simulation produced NaN/Inf or blew up (exit 3) */
-    VD_ERR_INTERNAL = -5  /* programmer error or resource exhaustion (exit 3) */
+    VD_ERR_INTERNAL = -5, /* programmer error or resource exhaustion (exit 3) */
+    VD_ERR_OUTPUT = -6    /* the output location is unusable: a directory or file
+                           * cannot be created there (exit 2; see vd_output_dir) */
 } vd_status;
 
 const char *vd_status_name(vd_status s);

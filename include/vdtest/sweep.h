@@ -194,6 +194,8 @@ typedef struct vd_sweep_stats {
     long long first_lost;
     char lost_reason[512];
     int signal;                 /* SIGINT/SIGTERM that stopped the sweep, or 0 */
+    int write_failed;           /* a point's files could not be written (disk full,
+                                 * file size limit): no more points were started */
     double wall_s;
     double cpu_s;               /* simulation CPU time of the points run now */
 } vd_sweep_stats;
@@ -201,7 +203,9 @@ typedef struct vd_sweep_stats {
 /* Fork x->jobs workers, hand them the ids of [first, end) one at a time
  * (lowest first), collect their results. SIGINT/SIGTERM stop the
  * dispatch, kill the workers and remove their unfinished files;
- * stats->signal tells. VD_OK unless the workers could not be started. */
+ * stats->signal tells. A point whose files cannot be written stops the
+ * dispatch too (the points running finish; the rest count as lost):
+ * stats->write_failed. VD_OK unless the workers could not be started. */
 vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *stats, vd_error *err);
 
 /* Remove "NAME.tmp.PID" files under DIR/points whose writer is gone. */

@@ -272,8 +272,9 @@ static const char golden_usage[] =
     "  -j N           runs at a time (default: the number of CPUs)\n"
     "  -h, --help     show this help\n"
     "\n"
-    "Exit codes: 0 all stored, 2 bad input or usage, 3 a run failed to complete\n"
-    "(nothing of that scenario is replaced).\n";
+    "Exit codes: 0 all stored, 2 bad input or usage, or DIR cannot be used, 3 a\n"
+    "run failed to complete, e.g. a write failed (nothing of that scenario is\n"
+    "replaced).\n";
 
 enum { G_GOLDEN, G_RATE, G_JOBS, G_HELP };
 static const vd_opt golden_opts[] = {
@@ -385,16 +386,18 @@ int vd_cmd_golden(int argc, char **argv)
     if (rc != 0)
         goto cleanup;
     vd_error err;
-    if (vd_mkdir_p(gdir, &err) != VD_OK) {
+    vd_status st = vd_output_dir(gdir, &err);
+    if (st != VD_OK) {
         vd_print_error(&err);
-        rc = VD_EXIT_INTERNAL;
+        rc = vd_exit_code(st);
         goto cleanup;
     }
     pathf(logdir, sizeof logdir, "%s/.logs.%ld", gdir, (long)getpid());
     if (mkdir(logdir, 0777) != 0) {
-        fprintf(stderr, "%s: cannot create: %s\n", logdir, strerror(errno));
+        int e = errno;
+        fprintf(stderr, "%s: cannot create: %s\n", logdir, strerror(e));
         logdir[0] = '\0';
-        rc = VD_EXIT_INTERNAL;
+        rc = vd_exit_code(vd_create_status(e));
         goto cleanup;
     }
     for (int i = 0; i < n; i++) {
@@ -479,7 +482,9 @@ static const char check_usage[] =
     "\n"
     "Exit codes: 0 all within tolerance, 1 differences, a changed verdict or a\n"
     "stale golden, 2 bad input (a missing or corrupt golden, a scenario that does\n"
-    "not load), 3 internal error.\n";
+    "not load), or --junit/--json/--keep name a place that cannot be used\n"
+    "(checked before anything runs), 3 internal error or a report could not be\n"
+    "written (disk full: none is left).\n";
 
 enum { C_GOLDEN, C_SET, C_JOBS, C_TOL, C_JUNIT, C_JSON, C_KEEP, C_QUIET, C_HELP };
 static const vd_opt check_opts[] = {
@@ -654,12 +659,24 @@ int vd_cmd_check(int argc, char **argv)
         }
         vd_tol_free(&t);
     }
-    /* where the runs go */
+    /* the reports are written at the end: a place that cannot take them is
+     * an error now, not after every run */
     vd_error err;
-    if (keep) {
-        if (vd_mkdir_p(keep, &err) != VD_OK) {
+    const char *reports[] = {junit, json};
+    for (size_t i = 0; i < sizeof reports / sizeof reports[0]; i++) {
+        vd_status st;
+        if (reports[i] && (st = vd_output_file_check(reports[i], &err)) != VD_OK) {
             vd_print_error(&err);
-            rc = VD_EXIT_INTERNAL;
+            rc = vd_exit_code(st);
+            goto cleanup;
+        }
+    }
+    /* where the runs go */
+    if (keep) {
+        vd_status st = vd_output_dir(keep, &err);
+        if (st != VD_OK) {
+            vd_print_error(&err);
+            rc = vd_exit_code(st);
             goto cleanup;
         }
         pathf(workdir, sizeof workdir, "%s", keep);
@@ -667,10 +684,11 @@ int vd_cmd_check(int argc, char **argv)
         const char *tmp = getenv("TMPDIR");
         pathf(workdir, sizeof workdir, "%s/vdtest-check-XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
         if (!mkdtemp(workdir)) {
+            int e = errno;
             fprintf(stderr, "vdtest check: cannot create a work directory %s: %s\n", workdir,
-                    strerror(errno));
+                    strerror(e));
             workdir[0] = '\0';
-            rc = VD_EXIT_INTERNAL;
+            rc = vd_exit_code(vd_create_status(e));
             goto cleanup;
         }
     }

@@ -15,8 +15,10 @@
 enum {
     VD_EXIT_PASS = 0,     /* success; the verdict is pass */
     VD_EXIT_FAIL = 1,     /* the maneuver's verdict is fail */
-    VD_EXIT_USAGE = 2,    /* bad input or usage */
-    VD_EXIT_INTERNAL = 3  /* internal error, write error, simulation diverged */
+    VD_EXIT_USAGE = 2,    /* bad input or usage; an output location that cannot
+                           * be used (no directory or file can be created) */
+    VD_EXIT_INTERNAL = 3  /* internal error, a write that failed (disk full,
+                           * file size limit), simulation diverged */
 };
 
 int vd_cmd_run(int argc, char **argv);
@@ -69,6 +71,10 @@ void vd_fmt_short(char *buf, size_t n, double v);
  * PATH (also in *path_buf, for the caller to free), ov->value points into
  * arg. 0, or the exit code after a message (usage error / out of memory). */
 int vd_parse_set(const char *cmd, const char *arg, vd_override *ov, char **path_buf);
+/* The exit code for a failed status: bad input, bad usage and an unusable
+ * output location (VD_ERR_OUTPUT) are 2, everything else (a write that
+ * failed, I/O, divergence, internal) is 3. */
+int vd_exit_code(vd_status st);
 /* CPU time of the process [s]. */
 double vd_cpu_now(void);
 /* Does a regular file exist at path? */

@@ -43,7 +43,8 @@ static const char usage_text[] =
     "Exit codes: 0 within tolerance, 1 differences or a changed verdict,\n"
     "            2 bad input (missing, corrupt or truncated file, header or unit\n"
     "            mismatch, a golden signal missing from the result) or usage,\n"
-    "            3 a report could not be written.\n";
+    "            or a report in a place that cannot be used (no such directory),\n"
+    "            3 a report could not be written (disk full: none is left).\n";
 
 enum { O_TOL, O_SIGNALS, O_JUNIT, O_JSON, O_HELP };
 static const vd_opt opts[] = {
@@ -86,9 +87,10 @@ static int write_report(const char *path, const char *text, const char *what)
         return VD_EXIT_PASS;
     }
     vd_error err;
-    if (vd_write_file_atomic(path, text, strlen(text), &err) != VD_OK) {
+    vd_status st = vd_write_file_atomic(path, text, strlen(text), &err);
+    if (st != VD_OK) {
         vd_print_error(&err);
-        return VD_EXIT_INTERNAL;
+        return vd_exit_code(st); /* 2 a place that takes no files, 3 a failed write */
     }
     return VD_EXIT_PASS;
 }

@@ -78,8 +78,9 @@ static const char usage_text[] =
     "\n"
     "Exit codes: 0 pictures written, 2 bad input or usage (no such directory,\n"
     "            neither a run nor a sweep, a trace without the signals drawn),\n"
-    "            3 gnuplot or its scripts not found, gnuplot failed, or an\n"
-    "            output could not be written.\n";
+    "            or OUTDIR cannot be used, 3 gnuplot or its scripts not found,\n"
+    "            gnuplot failed, or a picture could not be written completely\n"
+    "            (disk full: none is left).\n";
 
 enum { O_OUTPUT, O_GOLDEN, O_NO_GOLDEN, O_LABEL, O_KPIS, O_FORMAT, O_HELP };
 static const vd_opt opts[] = {
@@ -332,6 +333,38 @@ typedef struct plotter {
     int nformats;
 } plotter;
 
+/* Did gnuplot finish the picture? gnuplot does not always fail when a write
+ * does (a full disk, a file size limit): a PNG must end with its IEND chunk,
+ * an SVG with "</svg>". 0 complete, -1 with the reason in why. */
+static int picture_complete(const char *path, const char *fmt, char *why, size_t n)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(why, n, "cannot read it back: %s", strerror(errno));
+        return -1;
+    }
+    unsigned char tail[64];
+    size_t got = 0;
+    if (fseek(f, -(long)sizeof tail, SEEK_END) != 0)
+        rewind(f);
+    got = fread(tail, 1, sizeof tail, f);
+    fclose(f);
+    static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    int ok;
+    if (strcmp(fmt, "png") == 0) {
+        ok = got >= sizeof iend && memcmp(tail + got - sizeof iend, iend, sizeof iend) == 0;
+    } else {
+        while (got > 0 && (tail[got - 1] == '\n' || tail[got - 1] == '\r' ||
+                           tail[got - 1] == ' ' || tail[got - 1] == '\t'))
+            got--;
+        ok = got >= 6 && memcmp(tail + got - 6, "</svg>", 6) == 0;
+    }
+    if (!ok)
+        snprintf(why, n, "gnuplot wrote an incomplete %s (disk full or a file size limit?)",
+                 fmt);
+    return ok ? 0 : -1;
+}
+
 /* Run `gnuplot -d -e VARS SCRIPT` writing OUTDIR/NAME.FMT for each format
  * (under a temporary name, renamed when gnuplot succeeded); print the
  * files. gnuplot's stdout and stderr go to our stderr. 0 or -1. */
@@ -383,16 +416,26 @@ static int render(const plotter *pl, const char *script, const char *name, gpvar
             rc = -1;
             continue;
         }
+        /* a picture that failed leaves nothing, not even an older one under
+         * its name (it would not show this data) */
         if (!ok || rc != 0) {
             remove(tmp);
+            remove(fin);
             continue;
         }
+        char why[160];
         if (!vd_file_exists(tmp)) {
             fprintf(stderr, "vdtest plot: gnuplot wrote no %s\n", tmp);
+            rc = -1;
+        } else if (picture_complete(tmp, pl->formats[i], why, sizeof why) != 0) {
+            fprintf(stderr, "vdtest plot: %s: %s\n", fin, why);
+            remove(tmp);
+            remove(fin);
             rc = -1;
         } else if (rename(tmp, fin) != 0) {
             fprintf(stderr, "vdtest plot: %s: %s\n", fin, strerror(errno));
             remove(tmp);
+            remove(fin);
             rc = -1;
         } else {
             printf("%s\n", fin);
@@ -1337,13 +1380,13 @@ int vd_cmd_plot(int argc, char **argv)
         goto cleanup;
     }
     pl.outdir = outdir ? outdir : dirs[0];
-    if (outdir) {
-        vd_error err;
-        if (vd_mkdir_p(outdir, &err) != VD_OK) {
-            vd_print_error(&err);
-            rc = VD_EXIT_INTERNAL;
-            goto cleanup;
-        }
+    /* exit 2 at once when the pictures cannot go there (output.c) */
+    vd_error err;
+    vd_status st = vd_output_dir(pl.outdir, &err);
+    if (st != VD_OK) {
+        vd_print_error(&err);
+        rc = vd_exit_code(st);
+        goto cleanup;
     }
     if (nsweep)
         rc = plot_sweep(&pl, dirs[0], kpis);

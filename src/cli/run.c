@@ -2,8 +2,16 @@
  * summary.json, print one line, exit with the verdict.
  *
  * Nothing is created before the inputs validated: bad input exits 2 with
- * no output directory. On divergence the trace is aborted (vd_run) and
- * summary.json still records verdict "error" with the reason, exit 3. */
+ * no output directory. Then the output directory is made and checked
+ * (vd_output_dir: a place that takes no files is exit 2 before the run) and
+ * the results of an earlier run there are removed, so that DIR holds this
+ * run's files or none. The trace (and course.csv) are written under
+ * temporary names and renamed when complete; summary.json comes last, so a
+ * summary that says "pass" or "fail" always sits next to its complete trace.
+ * When anything fails — divergence, a trace or course that cannot be
+ * written, a summary that cannot be written (disk full, file size limit) —
+ * the trace and course are removed and summary.json records verdict "error"
+ * with the reason, if even that can be written; exit 3. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -41,8 +49,11 @@ static const char usage_text[] =
     "                         0.1 ms to 2 ms (default: the scenario's)\n"
     "  -h, --help             show this help\n"
     "\n"
-    "Exit codes: 0 pass, 1 verdict fail, 2 bad input or usage,\n"
-    "            3 internal error or the simulation diverged.\n";
+    "Exit codes: 0 pass, 1 verdict fail, 2 bad input or usage, or DIR cannot be\n"
+    "            used (not creatable, takes no files), 3 internal error, the\n"
+    "            simulation diverged, or an output could not be written (disk\n"
+    "            full, file size limit: no trace is left, summary.json says\n"
+    "            \"error\" if it can be written).\n";
 
 enum { O_OUTPUT, O_SET, O_FORMAT, O_RATE, O_DT, O_HELP };
 static const vd_opt opts[] = {
@@ -359,36 +370,40 @@ int vd_cmd_run(int argc, char **argv)
     snprintf(c->other_trace, sizeof c->other_trace, "%s/%s", c->dir, oname);
     snprintf(c->summary_path, sizeof c->summary_path, "%s/summary.json", c->dir);
     snprintf(c->course_path, sizeof c->course_path, "%s/course.csv", c->dir);
-    /* a course of an earlier run in this directory would not belong here */
-    if (unlink(c->course_path) != 0 && errno != ENOENT)
-        fprintf(stderr, "%s: cannot remove stale course: %s\n", c->course_path, strerror(errno));
-    if (vd_mkdir_p(c->dir, &err) != VD_OK) {
+    if ((st = vd_output_dir(c->dir, &err)) != VD_OK) {
         vd_print_error(&err);
-        rc = VD_EXIT_INTERNAL;
+        rc = vd_exit_code(st);
         goto cleanup;
     }
+    /* the files of an earlier run in this directory would not belong to
+     * this one (a stale summary.json next to a missing or new trace) */
+    const char *stale[] = {c->summary_path, c->trace_path, c->other_trace, c->course_path};
+    for (size_t i = 0; i < sizeof stale / sizeof stale[0]; i++)
+        if (unlink(stale[i]) != 0 && errno != ENOENT) {
+            fprintf(stderr, "%s: cannot remove the file of an earlier run: %s\n", stale[i],
+                    strerror(errno));
+            rc = VD_EXIT_USAGE;
+            goto cleanup;
+        }
 
     vd_run_options ro = {c->trace_path, fmt, rate, dt, c->course_path};
     st = vd_run(&c->sc, &c->veh, &ro, &c->res, &err);
-    /* a trace of the other format from an earlier run would not belong to
-     * this summary */
-    if (unlink(c->other_trace) != 0 && errno != ENOENT)
-        fprintf(stderr, "%s: cannot remove stale trace: %s\n", c->other_trace, strerror(errno));
 
     if (st == VD_OK) {
         const char *verdict = c->res.verdict == VD_PASS ? "pass" : "fail";
-        if (write_summary(c, &a, verdict, c->res.reason, dt, rate, fmt, 1, &err) != VD_OK) {
-            vd_print_error(&err);
-            rc = VD_EXIT_INTERNAL;
+        if (write_summary(c, &a, verdict, c->res.reason, dt, rate, fmt, 1, &err) == VD_OK) {
+            print_result_line(c, c->dir);
+            rc = c->res.verdict == VD_PASS ? VD_EXIT_PASS : VD_EXIT_FAIL;
             goto cleanup;
         }
-        print_result_line(c, c->dir);
-        rc = c->res.verdict == VD_PASS ? VD_EXIT_PASS : VD_EXIT_FAIL;
-        goto cleanup;
+        /* the summary could not be written: the run is not complete, and
+         * the trace must not stay as if it were */
+        st = VD_ERR_IO;
     }
 
-    /* no trace on error: remove one an earlier run may have left */
+    /* no trace or course on error */
     unlink(c->trace_path);
+    unlink(c->course_path);
     char reason[2048];
     if (st == VD_ERR_DIVERGED) {
         const char *state = c->res.fail_state[0] ? c->res.fail_state : err.msg;
@@ -403,11 +418,15 @@ int vd_cmd_run(int argc, char **argv)
     } else {
         vd_error_format(&err, reason, sizeof reason);
         fprintf(stderr, "%s\n", reason);
-        rc = st == VD_ERR_INPUT || st == VD_ERR_USAGE ? VD_EXIT_USAGE : VD_EXIT_INTERNAL;
+        rc = vd_exit_code(st);
     }
     vd_error serr;
-    if (write_summary(c, &a, "error", reason, dt, rate, fmt, 0, &serr) != VD_OK)
-        vd_print_error(&serr);
+    if (write_summary(c, &a, "error", reason, dt, rate, fmt, 0, &serr) != VD_OK) {
+        /* nothing is left in DIR; say why the summary is missing too, unless
+         * it is the same failure just reported */
+        if (strcmp(serr.file, err.file) != 0)
+            vd_print_error(&serr);
+    }
 
 cleanup:
     for (int i = 0; i < a.n_ov; i++)

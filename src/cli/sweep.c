@@ -50,8 +50,9 @@ static const char sweep_usage[] =
     "  -h, --help         show this help\n"
     "\n"
     "Exit codes: 0 every point has a result (whatever its verdict; a diverged\n"
-    "            point is a result with verdict \"error\"), 2 bad input or usage,\n"
-    "            3 points without a result (a worker died, a write failed),\n"
+    "            point is a result with verdict \"error\"), 2 bad input or usage\n"
+    "            or DIR cannot be used, 3 points without a result (a worker died,\n"
+    "            a write failed: the sweep stops, no results.csv),\n"
     "            130 interrupted by SIGINT (143 SIGTERM): run again with --resume.\n";
 
 static const char merge_usage[] =
@@ -68,8 +69,9 @@ static const char merge_usage[] =
     "  -o, --output OUT   the merged directory (required)\n"
     "  -h, --help         show this help\n"
     "\n"
-    "Exit codes: 0 merged, 2 bad input (the shards do not make one complete sweep),\n"
-    "            3 an output file could not be written.\n";
+    "Exit codes: 0 merged, 2 bad input (the shards do not make one complete sweep)\n"
+    "            or OUT cannot be used, 3 an output file could not be written\n"
+    "            (no results.csv in OUT).\n";
 
 enum { S_OUTPUT, S_JOBS, S_SHARD, S_RESUME, S_TRACES, S_SET, S_HELP };
 static const vd_opt sweep_opts[] = {
@@ -384,10 +386,11 @@ int vd_cmd_sweep(int argc, char **argv)
         }
     }
 
-    /* the output directory, only now */
-    if (vd_mkdir_p(points_dir, &err) != VD_OK) {
+    /* the output directory, only now: exit 2 when it cannot be used, 3 when
+     * a write fails (output.c) */
+    if ((st = vd_output_dir(dir, &err)) != VD_OK || (st = vd_mkdir_p(points_dir, &err)) != VD_OK) {
         vd_print_error(&err);
-        rc = VD_EXIT_INTERNAL;
+        rc = vd_exit_code(st);
         goto cleanup;
     }
     int lr = lock_dir(dir, &lock_fd);
@@ -457,9 +460,10 @@ int vd_cmd_sweep(int argc, char **argv)
     }
     if (stats.lost > 0) {
         fprintf(stderr,
-                "%s: %lld of %lld points have no result%s (first: point %lld: %s); no "
+                "%s: %lld of %lld points have no result%s (first: point %lld: %s)%s; no "
                 "results.csv; run again with --resume to retry them\n",
-                sw.name, stats.lost, n, range, stats.first_lost, stats.lost_reason);
+                sw.name, stats.lost, n, range, stats.first_lost, stats.lost_reason,
+                stats.write_failed ? "; stopped at the first write that failed" : "");
         rc = VD_EXIT_INTERNAL;
         goto cleanup;
     }
@@ -742,9 +746,10 @@ int vd_cmd_merge(int argc, char **argv)
         rc = vd_usage_error("merge", "-o '%s': path too long", out);
         goto cleanup;
     }
-    if (vd_mkdir_p(pts, &err) != VD_OK) {
+    vd_status st;
+    if ((st = vd_output_dir(out, &err)) != VD_OK || (st = vd_mkdir_p(pts, &err)) != VD_OK) {
         vd_print_error(&err);
-        rc = VD_EXIT_INTERNAL;
+        rc = vd_exit_code(st);
         goto cleanup;
     }
     char results[PATH_MAX + 16];

@@ -71,6 +71,20 @@ void vd_fmt_short(char *buf, size_t n, double v)
         snprintf(buf, n, "0"); /* "-0.000" and friends */
 }
 
+int vd_exit_code(vd_status st)
+{
+    switch (st) {
+    case VD_OK:
+        return VD_EXIT_PASS;
+    case VD_ERR_INPUT:
+    case VD_ERR_USAGE:
+    case VD_ERR_OUTPUT:
+        return VD_EXIT_USAGE;
+    default:
+        return VD_EXIT_INTERNAL;
+    }
+}
+
 double vd_cpu_now(void)
 {
     struct timespec ts;

@@ -6,6 +6,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "internal.h"
 #include "vdtest/io.h"
@@ -701,6 +703,10 @@ vd_status vd_report_github(const vd_compare *const *list, int n, const char *sum
         gbuf_free(&b);
         return vd_error_set(err, VD_ERR_INTERNAL, summary_path, 0, 0, "out of memory");
     }
+    /* an append cannot go to a temporary name: on a failure the file is cut
+     * back to its length before, so no half table is left in it */
+    struct stat sb;
+    off_t before = stat(summary_path, &sb) == 0 && S_ISREG(sb.st_mode) ? sb.st_size : -1;
     FILE *f = fopen(summary_path, "a");
     if (!f) {
         int e = errno;
@@ -716,8 +722,12 @@ vd_status vd_report_github(const vd_compare *const *list, int n, const char *sum
         e = errno;
     }
     gbuf_free(&b);
-    if (bad)
+    if (bad) {
+        if (before >= 0 && truncate(summary_path, before) != 0) {
+            /* nothing more to do: the error below is reported */
+        }
         return vd_error_set(err, VD_ERR_IO, summary_path, 0, 0, "cannot append: %s",
                             strerror(e));
+    }
     return VD_OK;
 }

@@ -1,9 +1,23 @@
 /* vdtest — files: trace writer (CSV / gzip CSV), atomic whole-file writes,
- * mkdir -p.
+ * mkdir -p, the output-directory check.
  *
  * Every file is written as "PATH.tmp.PID", fsync'ed, renamed onto PATH and
  * the directory fsync'ed, so a crash or error never leaves a half file under
- * the final name. Every error message is prefixed with the path concerned. */
+ * the final name; on an error the temporary is removed. Every write, fsync
+ * and close is checked (a full disk or a file size limit, RLIMIT_FSIZE, may
+ * show first at any of them). Every error message is prefixed with the path
+ * concerned.
+ *
+ * Exit-code policy for output (README "Exit codes"), decided here by errno:
+ * - VD_ERR_OUTPUT (exit 2): the location cannot be used at all — a
+ *   directory or a file cannot be created there because a path component is
+ *   a regular file, the file system is read-only or a pseudo file system
+ *   (/proc, /sys), or permission is denied. The user named a bad place (or
+ *   the default one is bad); the commands find this out with vd_output_dir /
+ *   vd_output_file_check before any work is done.
+ * - VD_ERR_IO (exit 3): a write fails while results are written — no space
+ *   (ENOSPC), file too large (EFBIG), quota, I/O error — at any step,
+ *   creation included. */
 #include <errno.h>
 #include <stdint.h>
 #include <fcntl.h>
@@ -18,6 +32,28 @@
 #include "gzenc.h"
 
 /* ---- helpers ----------------------------------------------------------------- */
+
+/* The status of a failed creation (mkdir, open, rename) with errno e: see
+ * the policy above. */
+vd_status vd_create_status(int e)
+{
+    switch (e) {
+    case ENOENT:
+    case ENOTDIR:
+    case EACCES:
+    case EPERM:
+    case EROFS:
+    case EISDIR:
+    case EEXIST:
+    case ENAMETOOLONG:
+    case ELOOP:
+    case EXDEV:
+    case EINVAL:
+        return VD_ERR_OUTPUT;
+    default:
+        return VD_ERR_IO;
+    }
+}
 
 static vd_status tmp_name(char *buf, size_t n, const char *path, vd_error *err)
 {
@@ -82,9 +118,11 @@ vd_status vd_write_file_atomic(const char *path, const void *data, size_t n, vd_
     if (st != VD_OK)
         return st;
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (fd < 0)
-        return vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot create %s: %s", tmp,
-                            strerror(errno));
+    if (fd < 0) {
+        int e = errno;
+        return vd_error_set(err, vd_create_status(e), path, 0, 0, "cannot create %s: %s", tmp,
+                            strerror(e));
+    }
     const char *what = "write";
     if (write_all(fd, data, n) != 0)
         goto fail;
@@ -98,11 +136,19 @@ vd_status vd_write_file_atomic(const char *path, const void *data, size_t n, vd_
     }
     fd = -1;
     what = "rename";
-    if (rename(tmp, path) != 0)
-        goto fail;
-    what = "fsync of the directory";
-    if (fsync_parent(path) != 0)
-        return vd_error_set(err, VD_ERR_IO, path, 0, 0, "%s: %s", what, strerror(errno));
+    if (rename(tmp, path) != 0) {
+        int e = errno;
+        unlink(tmp);
+        return vd_error_set(err, vd_create_status(e), path, 0, 0, "rename from %s failed: %s",
+                            tmp, strerror(e));
+    }
+    if (fsync_parent(path) != 0) {
+        /* the caller reports a failure: the file must not stay as if whole */
+        int e = errno;
+        unlink(path);
+        return vd_error_set(err, VD_ERR_IO, path, 0, 0, "fsync of the directory failed: %s",
+                            strerror(e));
+    }
     return VD_OK;
 fail:;
     int e = errno;
@@ -135,13 +181,58 @@ vd_status vd_mkdir_p(const char *dir, vd_error *err)
             if (e != EEXIST || stat(buf, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
                 if (e == EEXIST)
                     e = ENOTDIR;
-                return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "cannot create directory %s: %s",
-                                    buf, strerror(e));
+                return vd_error_set(err, vd_create_status(e), dir, 0, 0,
+                                    "cannot create directory %s: %s", buf, strerror(e));
             }
         }
         buf[i] = c;
     }
     return VD_OK;
+}
+
+/* Create and remove one file next to where `name` would go: does the
+ * directory take new files? */
+static vd_status probe_create(const char *where, const char *name, const char *what,
+                              vd_error *err)
+{
+    char p[4096];
+    int w = snprintf(p, sizeof p, "%s.tmp.%ld", name, (long)getpid());
+    if (w < 0 || (size_t)w >= sizeof p)
+        return vd_error_set(err, VD_ERR_OUTPUT, where, 0, 0, "path too long");
+    int fd = open(p, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        int e = errno;
+        return vd_error_set(err, vd_create_status(e), where, 0, 0, "cannot create %s: %s", what,
+                            strerror(e));
+    }
+    int rc = close(fd);
+    int e = errno;
+    unlink(p);
+    if (rc != 0)
+        return vd_error_set(err, VD_ERR_IO, where, 0, 0, "cannot create %s: %s", what,
+                            strerror(e));
+    return VD_OK;
+}
+
+vd_status vd_output_dir(const char *dir, vd_error *err)
+{
+    vd_status st = vd_mkdir_p(dir, err);
+    if (st != VD_OK)
+        return st;
+    char name[4096];
+    int w = snprintf(name, sizeof name, "%s/.vdtest-probe", dir);
+    if (w < 0 || (size_t)w >= sizeof name)
+        return vd_error_set(err, VD_ERR_OUTPUT, dir, 0, 0, "path too long");
+    return probe_create(dir, name, "files in this directory", err);
+}
+
+vd_status vd_output_file_check(const char *path, vd_error *err)
+{
+    struct stat sb;
+    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode))
+        return vd_error_set(err, VD_ERR_OUTPUT, path, 0, 0, "cannot write: %s",
+                            strerror(EISDIR));
+    return probe_create(path, path, "the file", err);
 }
 
 /* ---- trace --------------------------------------------------------------------- */
@@ -265,8 +356,9 @@ vd_status vd_trace_open(vd_trace **out, const char *path, vd_format fmt, int nco
     }
     t->fd = open(t->tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (t->fd < 0) {
-        st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot create %s: %s", t->tmp,
-                          strerror(errno));
+        int e = errno;
+        st = vd_error_set(err, vd_create_status(e), path, 0, 0, "cannot create %s: %s", t->tmp,
+                          strerror(e));
         trace_free(t);
         return st;
     }
@@ -358,9 +450,12 @@ vd_status vd_trace_commit(vd_trace *t, vd_error *err)
     what = "rename";
     if (rename(t->tmp, t->path) != 0)
         goto fail;
-    what = "fsync of the directory";
     if (fsync_parent(t->path) != 0) {
-        st = vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "%s: %s", what, strerror(errno));
+        /* reported as a failure: the trace must not stay as if whole */
+        int e = errno;
+        unlink(t->path);
+        st = vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "fsync of the directory failed: %s",
+                          strerror(e));
         trace_free(t);
         return st;
     }

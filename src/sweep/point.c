@@ -270,11 +270,19 @@ vd_status vd_sweep_run_point(vd_sweep_runner *r, long long id, int *verdict, vd_
         if (r->traces) {
             snprintf(trace_rel, sizeof trace_rel, "%06lld/%s", id, tname);
             p.trace_name = tname;
-            if ((st = write_json(summary_path, r, &p, 0, err)) != VD_OK)
-                return st;
+            st = write_json(summary_path, r, &p, 0, err);
             p.trace_name = trace_rel;
         }
-        return write_json(json_path, r, &p, 1, err);
+        if (st == VD_OK)
+            st = write_json(json_path, r, &p, 1, err);
+        if (st != VD_OK && r->traces) {
+            /* no result (the point runs again on --resume): its trace and
+             * summary must not stay as if they were one */
+            unlink(summary_path);
+            unlink(trace_path);
+            unlink(course_path);
+        }
+        return st;
     }
     if (r->traces) {
         unlink(trace_path);
@@ -300,9 +308,12 @@ vd_status vd_sweep_run_point(vd_sweep_runner *r, long long id, int *verdict, vd_
     p.verdict = "error";
     p.reason = reason;
     *verdict = 2;
-    if (r->traces && write_json(summary_path, r, &p, 0, err) != VD_OK)
-        return VD_ERR_IO;
-    return write_json(json_path, r, &p, 1, err);
+    if (r->traces && (st = write_json(summary_path, r, &p, 0, err)) != VD_OK)
+        return st;
+    st = write_json(json_path, r, &p, 1, err);
+    if (st != VD_OK && r->traces)
+        unlink(summary_path);
+    return st;
 }
 
 /* ---- reading points back ---------------------------------------------------------- */

@@ -31,7 +31,10 @@
 
 #define MAX_RESPAWNS 16
 
-enum { R_RESULT = 0, R_SKIPPED = 1, R_FAILED = 2 };
+/* R_WRITE_FAILED: no result because a file could not be written (disk
+ * full, file size limit, the directory gone): every later point would fail
+ * the same way, so the master starts no more */
+enum { R_RESULT = 0, R_SKIPPED = 1, R_FAILED = 2, R_WRITE_FAILED = 3 };
 
 typedef struct reply {
     long long id;
@@ -143,7 +146,7 @@ __attribute__((noreturn)) static void worker_main(const vd_sweep_exec *x, int in
             } else {
                 char line[2048];
                 vd_error_format(&err, line, sizeof line);
-                rep.code = R_FAILED;
+                rep.code = st == VD_ERR_IO || st == VD_ERR_OUTPUT ? R_WRITE_FAILED : R_FAILED;
                 snprintf(rep.msg, sizeof rep.msg, "%.200s", line);
             }
         }
@@ -384,13 +387,15 @@ vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *s, vd_error *
                         s->error++;
                 } else {
                     s->lost++;
+                    if (rep->code == R_WRITE_FAILED)
+                        s->write_failed = 1;
                     if (s->first_lost < 0 || rep->id < s->first_lost) {
                         s->first_lost = rep->id;
                         snprintf(s->lost_reason, sizeof s->lost_reason, "%s", rep->msg);
                     }
                 }
                 k->cur = -1;
-                if (next < x->end && !got_signal &&
+                if (next < x->end && !got_signal && !s->write_failed &&
                     write_full(k->to_fd, &next, sizeof next) == 0)
                     k->cur = next++;
                 else
@@ -413,7 +418,7 @@ vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *s, vd_error *
                 k->cur = -1;
             }
             k->pid = -1;
-            if (next < x->end && !got_signal && respawns < MAX_RESPAWNS) {
+            if (next < x->end && !got_signal && !s->write_failed && respawns < MAX_RESPAWNS) {
                 respawns++;
                 if (start_worker(x, k, w, nw) == 0) {
                     alive++;
@@ -430,6 +435,10 @@ vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *s, vd_error *
                 progress(x, s, t0, 0);
                 last_draw = now;
             }
+        }
+        if (alive == 0 && next < x->end && s->write_failed) {
+            s->lost += x->end - next; /* never started */
+            next = x->end;
         }
         if (alive == 0 && next < x->end) {
             /* every worker died and no more may start: the rest are lost */

@@ -209,10 +209,10 @@ for line in sys.stdin:
     [ ! -e out ]
 }
 
-@test "unwritable output location: exit 3, message names the path" {
+@test "unusable output location: exit 2 (README \"Output that cannot be written\"), message names the path" {
     echo x >afile
     run --separate-stderr "$VDTEST" run "$BRAKING" -o afile/sub
-    [ "$status" -eq 3 ]
+    [ "$status" -eq 2 ]
     [[ "$stderr" == *"afile/sub"* ]]
 }
 

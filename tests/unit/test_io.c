@@ -5,6 +5,8 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -438,9 +440,9 @@ TEST(io_trace_bad_directory)
     char path[1024], msg[2048], blocker[1024];
     vd_trace *t = (vd_trace *)1;
     vd_error err;
-    /* a directory that does not exist */
+    /* a directory that does not exist: the location is unusable (exit 2) */
     path_in(path, sizeof path, dir, "no/such/dir/trace.csv.gz");
-    CHECK(vd_trace_open(&t, path, VD_FMT_CSV_GZ, 3, tnames, tunits, &err) == VD_ERR_IO);
+    CHECK(vd_trace_open(&t, path, VD_FMT_CSV_GZ, 3, tnames, tunits, &err) == VD_ERR_OUTPUT);
     CHECK(t == NULL);
     vd_error_format(&err, msg, sizeof msg);
     CHECK_MSG(strncmp(msg, path, strlen(path)) == 0, "message \"%s\" not prefixed with the path",
@@ -449,7 +451,7 @@ TEST(io_trace_bad_directory)
     path_in(blocker, sizeof blocker, dir, "file");
     CHECK(vd_write_file_atomic(blocker, "x", 1, &err) == VD_OK);
     path_in(path, sizeof path, dir, "file/trace.csv");
-    CHECK(vd_trace_open(&t, path, VD_FMT_CSV, 3, tnames, tunits, &err) == VD_ERR_IO);
+    CHECK(vd_trace_open(&t, path, VD_FMT_CSV, 3, tnames, tunits, &err) == VD_ERR_OUTPUT);
     vd_error_format(&err, msg, sizeof msg);
     CHECK_MSG(strstr(msg, path) != NULL, "message \"%s\" lacks the path", msg);
     /* an unwritable directory (root may write anyway: then only report) */
@@ -459,7 +461,7 @@ TEST(io_trace_bad_directory)
     path_in(path, sizeof path, ro, "trace.csv");
     vd_status st = vd_trace_open(&t, path, VD_FMT_CSV, 3, tnames, tunits, &err);
     if (geteuid() != 0) {
-        CHECK(st == VD_ERR_IO);
+        CHECK(st == VD_ERR_OUTPUT);
         vd_error_format(&err, msg, sizeof msg);
         CHECK_MSG(strstr(msg, path) != NULL, "message \"%s\" lacks the path", msg);
     } else {
@@ -469,6 +471,73 @@ TEST(io_trace_bad_directory)
     }
     rmdir(ro);
     unlink(blocker);
+    rmdir(dir);
+}
+
+/* A write that fails half-way: a 4 KiB file size limit (RLIMIT_FSIZE, with
+ * SIGXFSZ ignored as main() does) makes write() fail with EFBIG. Whole files
+ * and traces (CSV and gzip) report VD_ERR_IO naming the path and leave
+ * neither the file nor its temporary. */
+TEST(io_write_failure_leaves_nothing)
+{
+    const char *dir = vd_test_tmpdir();
+    struct rlimit old;
+    if (getrlimit(RLIMIT_FSIZE, &old) != 0 || (old.rlim_cur != RLIM_INFINITY &&
+                                               old.rlim_cur < 65536)) {
+        vd_test_report("RLIMIT_FSIZE already small: case skipped");
+        rmdir(dir);
+        return;
+    }
+    void (*old_handler)(int) = signal(SIGXFSZ, SIG_IGN);
+    struct rlimit lim = old;
+    lim.rlim_cur = 4096;
+    CHECK(setrlimit(RLIMIT_FSIZE, &lim) == 0);
+
+    char path[1024], tmp[1100], msg[2048];
+    vd_error err;
+    static char big[20000];
+    memset(big, 'x', sizeof big);
+    path_in(path, sizeof path, dir, "big.json");
+    CHECK(vd_write_file_atomic(path, big, sizeof big, &err) == VD_ERR_IO);
+    vd_error_format(&err, msg, sizeof msg);
+    CHECK_MSG(strncmp(msg, path, strlen(path)) == 0 && strstr(msg, strerror(EFBIG)),
+              "message \"%s\" lacks the path or the reason", msg);
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+    CHECK(!file_exists(path) && !file_exists(tmp));
+    /* a small one still fits */
+    CHECK(vd_write_file_atomic(path, big, 100, &err) == VD_OK);
+    unlink(path);
+
+    for (int gz = 0; gz <= 1; gz++) {
+        path_in(path, sizeof path, dir, gz ? "trace.csv.gz" : "trace.csv");
+        vd_trace *t = NULL;
+        CHECK(vd_trace_open(&t, path, gz ? VD_FMT_CSV_GZ : VD_FMT_CSV, 3, tnames, tunits,
+                            &err) == VD_OK);
+        vd_status st = VD_OK;
+        /* pseudo-random values: gzip cannot shrink them below the limit */
+        unsigned s = 12345;
+        for (int i = 0; i < 20000 && st == VD_OK && t; i++) {
+            double v[3];
+            for (int k = 0; k < 3; k++) {
+                s = s * 1103515245u + 12345u;
+                v[k] = (double)(s >> 8) / 3.0;
+            }
+            st = vd_trace_row(t, v, &err);
+        }
+        if (st == VD_OK)
+            st = vd_trace_commit(t, &err);
+        else
+            vd_trace_abort(t);
+        CHECK(st == VD_ERR_IO);
+        vd_error_format(&err, msg, sizeof msg);
+        CHECK_MSG(strncmp(msg, path, strlen(path)) == 0 && strstr(msg, strerror(EFBIG)),
+                  "message \"%s\" lacks the path or the reason", msg);
+        snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+        CHECK(!file_exists(path) && !file_exists(tmp));
+    }
+
+    CHECK(setrlimit(RLIMIT_FSIZE, &old) == 0);
+    signal(SIGXFSZ, old_handler);
     rmdir(dir);
 }
 
@@ -599,16 +668,30 @@ TEST(io_write_file_atomic_and_mkdir_p)
 
     /* a file in the way of a directory */
     snprintf(sub, sizeof sub, "%s/a/b/c/summary.json/x", dir);
-    CHECK(vd_mkdir_p(sub, &err) == VD_ERR_IO);
+    CHECK(vd_mkdir_p(sub, &err) == VD_ERR_OUTPUT);
+    CHECK(vd_output_dir(sub, &err) == VD_ERR_OUTPUT);
     vd_error_format(&err, msg, sizeof msg);
     CHECK_MSG(strncmp(msg, sub, strlen(sub)) == 0, "message \"%s\" not prefixed with the path",
               msg);
     /* writing into a missing directory */
     snprintf(sub, sizeof sub, "%s/nope/summary.json", dir);
-    CHECK(vd_write_file_atomic(sub, "x", 1, &err) == VD_ERR_IO);
+    CHECK(vd_write_file_atomic(sub, "x", 1, &err) == VD_ERR_OUTPUT);
     vd_error_format(&err, msg, sizeof msg);
     CHECK_MSG(strncmp(msg, sub, strlen(sub)) == 0, "message \"%s\" not prefixed with the path",
               msg);
+    CHECK(vd_output_file_check(sub, &err) == VD_ERR_OUTPUT);
+    /* the output checks: a good directory and file pass and leave nothing */
+    snprintf(sub, sizeof sub, "%s/a/b/c", dir);
+    CHECK(vd_output_dir(sub, &err) == VD_OK);
+    CHECK(vd_output_file_check(path, &err) == VD_OK);
+    CHECK(vd_output_file_check(sub, &err) == VD_ERR_OUTPUT); /* a directory */
+    snprintf(tmp, sizeof tmp, "%s/.vdtest-probe.tmp.%ld", sub, (long)getpid());
+    CHECK(!file_exists(tmp));
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+    CHECK(!file_exists(tmp));
+    /* /proc takes no new files */
+    if (file_exists("/proc/self"))
+        CHECK(vd_output_dir("/proc", &err) == VD_ERR_OUTPUT);
 
     unlink(path);
     snprintf(sub, sizeof sub, "%s/a/b/c", dir);
