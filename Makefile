@@ -142,7 +142,7 @@ VALGRIND = valgrind -q --error-exitcode=99 --leak-check=full \
 	--show-leak-kinds=definite,indirect,possible --errors-for-leak-kinds=definite,indirect,possible
 valgrind: $(BUILD)/vdtest $(BUILD)/vdtest-tests
 	rm -rf $(BUILD)/valgrind && mkdir -p $(BUILD)/valgrind
-	VDTEST_SRCDIR=$(CURDIR) VDTEST_UNDER_VALGRIND=1 $(VALGRIND) \
+	VDTEST_SRCDIR=$(CURDIR) $(VALGRIND) \
 	    --log-file=$(BUILD)/valgrind/unit.%p.log $(BUILD)/vdtest-tests
 	VDTEST=$(CURDIR)/tests/valgrind/vdtest-vg VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest \
 	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind bats tests/cli
