@@ -164,6 +164,8 @@ typedef struct vd_tol {
     int n_signals;
     vd_tol_entry *kpis;   /* per-KPI overrides */
     int n_kpis;
+    double golden_rate;   /* `golden_rate:` trace rows per simulated second `vdtest golden`
+                           * stores [Hz]; 0: not given (100 Hz) */
 } vd_tol;
 
 /* The built-in defaults. vd_tol_free is optional after this (no memory). */
@@ -177,7 +179,10 @@ void vd_tol_defaults(vd_tol *tol);
  *     kpis:
  *       defaults: {atol: 0.002, rtol: 0.001}
  *       stopping_distance_m: {rtol: 0.5%}
- * Values are numbers >= 0; rtol may be written with "%", dt with a time unit
+ *     golden_rate: 1 Hz
+ * golden_rate (> 0, Hz) is the rate `vdtest golden` stores the trace at
+ * (a long run's golden stays small); `vdtest check` always runs at the
+ * stored golden's rate. Values are numbers >= 0; rtol may be written with "%", dt with a time unit
  * ("20 ms"); atol, nominal and dt may be "auto". Unknown keys (with a "did you
  * mean"), wrong types, negative or non-finite values, duplicate keys are
  * errors "FILE:LINE:COL: message" (all of them, in errs): VD_ERR_INPUT. */

@@ -259,7 +259,9 @@ static const char golden_usage[] =
     "DIR/NAME/trace.csv.gz and DIR/NAME/summary.json (NAME: the scenario file's\n"
     "name without .yaml). The trace is decimated to 100 rows per simulated second\n"
     "(the model still steps at its dt; rows are exact samples), which keeps the\n"
-    "golden set small (~2 MiB); `vdtest check` runs at the golden's rate. The summary\n"
+    "golden set small (~2 MiB), or to the `golden_rate` of DIR/NAME/tolerances.yaml\n"
+    "(else of DIR/tolerances.yaml) -- a long run's golden at 1 Hz, say; `vdtest\n"
+    "check` runs at the stored golden's rate. The summary\n"
     "records the vdtest version, compiler, flags and the SHA-256 of the\n"
     "scenario and vehicle files. A golden is replaced only by a complete new\n"
     "one (written aside, then renamed); a DIR/NAME/tolerances.yaml (written by\n"
@@ -268,7 +270,8 @@ static const char golden_usage[] =
     "\n"
     "Options:\n"
     "  --golden DIR   the golden directory (default: golden)\n"
-    "  --rate HZ      trace rows per simulated second (default: 100)\n"
+    "  --rate HZ      trace rows per simulated second for every scenario (default:\n"
+    "                 the tolerance file's golden_rate, else 100)\n"
     "  -j N           runs at a time (default: the number of CPUs)\n"
     "  -h, --help     show this help\n"
     "\n"
@@ -325,10 +328,33 @@ static int install_golden(const char *gdir, const job *jb)
     return 0;
 }
 
+/* The rate a scenario's golden is stored at: golden_rate of GOLDEN/NAME/
+ * tolerances.yaml, else of DIR/tolerances.yaml, else GOLDEN_RATE_HZ; -1
+ * when the tolerance file does not load (errors printed). */
+static double golden_rate_for(const char *gdir, const job *jb)
+{
+    char path[PATH_MAX];
+    pathf(path, sizeof path, "%s/tolerances.yaml", jb->golden);
+    if (!vd_file_exists(path))
+        pathf(path, sizeof path, "%s/tolerances.yaml", gdir);
+    if (!vd_file_exists(path))
+        return GOLDEN_RATE_HZ;
+    vd_tol tol;
+    vd_errlist errs;
+    memset(&errs, 0, sizeof errs);
+    if (vd_tol_load(path, &tol, &errs) != VD_OK) {
+        vd_print_errors(&errs);
+        return -1.0;
+    }
+    double r = tol.golden_rate > 0 ? tol.golden_rate : GOLDEN_RATE_HZ;
+    vd_tol_free(&tol);
+    return r;
+}
+
 int vd_cmd_golden(int argc, char **argv)
 {
     const char *gdir = "golden";
-    double rate = GOLDEN_RATE_HZ;
+    double rate = 0.0; /* --rate; 0: each scenario's (golden_rate_for) */
     int jobs_max = cpu_count(), n = 0, rc = VD_EXIT_PASS;
     job *jobs = calloc((size_t)(argc > 0 ? argc : 1), sizeof *jobs);
     char logdir[PATH_MAX] = "";
@@ -402,13 +428,17 @@ int vd_cmd_golden(int argc, char **argv)
         pathf(jb->outdir, sizeof jb->outdir, "%s/.%s.new.%ld", gdir, jb->name, (long)getpid());
         pathf(jb->log, sizeof jb->log, "%s/%s.log", logdir, jb->name);
         pathf(jb->golden, sizeof jb->golden, "%s/%s", gdir, jb->name);
-        jb->rate = rate;
+        jb->rate = rate > 0 ? rate : golden_rate_for(gdir, jb);
         jb->exit_code = -1;
+        if (jb->rate < 0)
+            rc = VD_EXIT_USAGE; /* a tolerance file that does not load */
     }
     if (path_overflow) {
         rc = vd_usage_error("golden", "a path is too long");
         goto cleanup;
     }
+    if (rc != 0)
+        goto cleanup;
     if (run_all("golden", jobs, n, jobs_max, NULL, 0) != 0) {
         rc = VD_EXIT_INTERNAL;
         goto cleanup;

@@ -174,7 +174,30 @@ static int read_value(tload *L, const char *where, const cfg_node *n, enum vkind
 
 static const char *const sig_keys[] = {"atol", "rtol", "nominal", "dt"};
 static const char *const kpi_keys[] = {"atol", "rtol"};
-static const char *const top_keys[] = {"defaults", "signals", "kpis"};
+static const char *const top_keys[] = {"defaults", "signals", "kpis", "golden_rate"};
+
+/* golden_rate: a frequency > 0 ("1 Hz", 0.5), at most 1 MHz */
+static void read_rate(tload *L, const cfg_node *n, double *out)
+{
+    char what[96];
+    cfg_node_describe(n, what, sizeof what);
+    if (!n || n->kind != CFG_SCALAR || cfg_scalar_is_null(n) || strlen(n->text) != n->len) {
+        terr(L, n, "golden_rate: expected a rate > 0 (Hz, or with a unit: 1 Hz), found %s",
+             what);
+        return;
+    }
+    char why[256] = "";
+    double v;
+    if (vd_units_parse(n->text, VD_DIM_FREQ, &v, why, sizeof why) != VD_OK) {
+        terr(L, n, "golden_rate: %s", why[0] ? why : "expected a rate > 0 (Hz)");
+        return;
+    }
+    if (!(v > 0.0 && v <= 1e6)) {
+        terr(L, n, "golden_rate: must be > 0 and at most 1 MHz, found %s", what);
+        return;
+    }
+    *out = v;
+}
 
 static void unknown_key(tload *L, const cfg_node *key, const char *where,
                         const char *const *valid, int nvalid)
@@ -310,7 +333,7 @@ vd_status vd_tol_load(const char *path, vd_tol *tol, vd_errlist *errs)
             char what[96];
             cfg_node_describe(root, what, sizeof what);
             terr(&L, root,
-                 "a tolerance file is a mapping with defaults, signals and kpis; found %s",
+                 "a tolerance file is a mapping with defaults, signals, kpis and golden_rate; found %s",
                  what);
         } else {
             for (int i = 0; i < root->n; i++) {
@@ -324,8 +347,10 @@ vd_status vd_tol_load(const char *path, vd_tol *tol, vd_errlist *errs)
                     read_named(&L, tol, en->val, 0);
                 } else if (cfg_scalar_is(en->key, "kpis")) {
                     read_named(&L, tol, en->val, 1);
+                } else if (cfg_scalar_is(en->key, "golden_rate")) {
+                    read_rate(&L, en->val, &tol->golden_rate);
                 } else {
-                    unknown_key(&L, en->key, "the tolerance file", top_keys, 3);
+                    unknown_key(&L, en->key, "the tolerance file", top_keys, 4);
                 }
             }
         }

@@ -313,3 +313,34 @@ EOF
     [ "$(sha256sum "$g/step-steer-80/trace.csv.gz")" = "$before" ]
     [ "$(ls -A "$g")" = "step-steer-80" ]
 }
+
+@test "golden_rate in DIR/NAME/tolerances.yaml sets the stored rate; check runs at it; --rate overrides; a bad one is exit 2" {
+    local g="$BATS_TEST_TMPDIR/gold" f=scenarios/step-steer-80.yaml rows
+    mkdir -p "$g/step-steer-80"
+    printf 'golden_rate: 20 Hz\n' > "$g/step-steer-80/tolerances.yaml"
+    run --separate-stderr "$VDTEST" golden --golden "$g" "$f"
+    echo "$output $stderr"
+    [ "$status" -eq 0 ]
+    [ "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["output_rate_hz"])' "$g/step-steer-80/summary.json")" = 20 ]
+    # 20 rows a second of the scenario's duration, the first at t = 0, two header lines
+    rows=$(gzip -dc "$g/step-steer-80/trace.csv.gz" | wc -l)
+    dur=$(awk '/^simulation:/ { m = 1; next } /^[^ #]/ { m = 0 } m && $1 == "duration:" { print $2; exit }' "$f")
+    [ "$rows" -eq "$(awk -v d="$dur" 'BEGIN { print d * 20 + 1 + 2 }')" ]
+    # the check runs at the golden's 20 Hz and passes
+    run --separate-stderr "$VDTEST" check -q --golden "$g" "$f"
+    echo "$output $stderr"
+    [ "$status" -eq 0 ]
+    # --rate wins over the file
+    run --separate-stderr "$VDTEST" golden --golden "$g" --rate 50 "$f"
+    [ "$status" -eq 0 ]
+    [ "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["output_rate_hz"])' "$g/step-steer-80/summary.json")" = 50 ]
+    # a bad rate: the file's position, exit 2, the golden untouched
+    local before
+    before=$(sha256sum "$g/step-steer-80/trace.csv.gz")
+    printf 'golden_rate: 0 Hz\n' > "$g/step-steer-80/tolerances.yaml"
+    run --separate-stderr "$VDTEST" golden --golden "$g" "$f"
+    echo "$output $stderr"
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"step-steer-80/tolerances.yaml:1:14: golden_rate: must be > 0"* ]]
+    [ "$(sha256sum "$g/step-steer-80/trace.csv.gz")" = "$before" ]
+}
