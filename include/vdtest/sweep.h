@@ -196,6 +196,7 @@ typedef struct vd_sweep_stats {
     int signal;                 /* SIGINT/SIGTERM that stopped the sweep, or 0 */
     double wall_s;
     double cpu_s;               /* simulation CPU time of the points run now */
+    long worker_maxrss_kib;     /* peak resident set of the largest worker [KiB] */
 } vd_sweep_stats;
 
 /* Fork x->jobs workers, hand them the ids of [first, end) one at a time

@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -488,10 +489,15 @@ int vd_cmd_sweep(int argc, char **argv)
     if (stats.skipped > 0)
         snprintf(now, sizeof now, "; %lld run now, %lld already done", stats.ran,
                  stats.skipped);
-    fprintf(stderr, "%s: %lld point%s%s: %lld pass, %lld fail, %lld error%s in %.2f s (-j %d)"
-            " -> %s\n",
+    /* peak resident sets (ru_maxrss, KiB): this process with the whole
+     * table built, and the largest worker -- flat in the grid size */
+    struct rusage ru;
+    memset(&ru, 0, sizeof ru);
+    getrusage(RUSAGE_SELF, &ru);
+    fprintf(stderr, "%s: %lld point%s%s: %lld pass, %lld fail, %lld error%s in %.2f s (-j %d;"
+            " peak RSS %.1f MiB, workers %.1f MiB) -> %s\n",
             sw.name, n, n == 1 ? "" : "s", range, np, nf, ne, now, stats.wall_s, x.jobs,
-            results);
+            (double)ru.ru_maxrss / 1024.0, (double)stats.worker_maxrss_kib / 1024.0, results);
     rc = VD_EXIT_PASS;
 
 cleanup:

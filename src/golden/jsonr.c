@@ -272,6 +272,13 @@ static int parse_string(jp *j, char **out, size_t *outlen)
         j->st = vd_error_set(j->err, VD_ERR_INTERNAL, j->file, 0, 0, "out of memory");
         return -1;
     }
+    /* keep the string's length, not the (at least 256-byte) buffer it was
+     * read into: a sweep's manifest holds every value of every axis, and
+     * 10^4 short values would otherwise cost 2.5 MiB in the master and in
+     * every worker */
+    char *fit = realloc(s, n + 1);
+    if (fit)
+        s = fit;
     *out = s;
     *outlen = n;
     return 0;

@@ -20,6 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -270,6 +271,18 @@ static void progress(const vd_sweep_exec *x, const vd_sweep_stats *s, double t0,
     fflush(stderr);
 }
 
+/* waitpid that also keeps the largest peak RSS of the workers (wait4's
+ * ru_maxrss, KiB on Linux): memory must stay flat in the grid size. */
+static pid_t reap(pid_t pid, int *status, vd_sweep_stats *s)
+{
+    struct rusage ru;
+    memset(&ru, 0, sizeof ru);
+    pid_t p = wait4(pid, status, 0, &ru);
+    if (p > 0 && ru.ru_maxrss > s->worker_maxrss_kib)
+        s->worker_maxrss_kib = ru.ru_maxrss;
+    return p;
+}
+
 vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *s, vd_error *err)
 {
     memset(s, 0, sizeof *s);
@@ -399,7 +412,7 @@ vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *s, vd_error *
             }
             /* end of file: the worker is gone */
             int status = 0;
-            waitpid(k->pid, &status, 0);
+            reap(k->pid, &status, s);
             close_fd(&k->from_fd);
             close_fd(&k->to_fd);
             alive--;
@@ -451,7 +464,7 @@ vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *s, vd_error *
         close_fd(&w[i].to_fd);
         if (w[i].pid > 0) {
             int status;
-            while (waitpid(w[i].pid, &status, 0) < 0 && errno == EINTR) {
+            while (reap(w[i].pid, &status, s) < 0 && errno == EINTR) {
             }
             if (w[i].cur >= 0)
                 remove_tmp(x->runner->dir, w[i].cur, w[i].pid);
