@@ -45,6 +45,8 @@ typedef struct vd_road {
     int flat;                         /* no grade, crossfall or bumps: z = 0, normal +Z */
     int nknots;
     vd_road_knot knot[VD_ROAD_MAX_KNOTS];
+    int closed;                       /* a closed course (p->closed and at least one segment) */
+    double lap;                       /* closed: the lap length s0[n] [m]; else 0 */
 } vd_road;
 
 /* Precompute the segment start poses (exact: Fresnel-type integrals by
@@ -55,14 +57,23 @@ void vd_road_init(vd_road *r, const vd_road_params *p);
 
 /* Track system -> inertial: the point at station s, offset off (+ left),
  * the centre line's heading and curvature at s. Before s = 0 and after the
- * end the line continues straight. */
+ * end the line continues straight; on a closed course s is taken modulo the
+ * lap length (any lap's station: lap k's s + k L is the same point) and the
+ * heading is that of the first lap. */
 void vd_road_point(const vd_road *r, double s, double off, double *x, double *y, double *heading,
                    double *kappa);
 
 /* Inertial -> track system: station and offset of (x, y) (the nearest
  * centre-line point; hint: segment index of the last answer, updated, so a
- * moving point costs O(1)). */
+ * moving point costs O(1)). On a closed course the station is the lap's,
+ * in [0, lap); vd_road_unwrap makes it continuous over the laps. */
 void vd_road_project(const vd_road *r, double x, double y, int *hint, double *s, double *off);
+
+/* Closed course: the station s + k lap (k whole) nearest to `near` -- the
+ * projection's lap station made continuous along a moving point (near: its
+ * last continuous station). The road stores one lap whatever the number of
+ * laps driven. Open road: s unchanged. */
+double vd_road_unwrap(const vd_road *r, double s, double near);
 
 /* Surface at (x, y): height [m], unit normal (inertial), friction, and the
  * track coordinates found on the way. hint as for vd_road_project. */

@@ -110,6 +110,11 @@ typedef struct vd_road_params {
     double crossfall;  /* transverse slope dz/dr [-] (+ left side higher: a left-hand banked curve) */
     int n_bumps;
     vd_bump bumps[VD_MAX_BUMPS];
+    /* 1: the centre line is a closed course (a lap): it must end where it
+     * starts with the same heading (checked at load, 1 mm / 1e-6 rad), there
+     * are no straight continuations, and stations wrap modulo the lap
+     * length. YAML: road.closed: true */
+    int closed;
 } vd_road_params;
 
 typedef struct vd_maneuver_params {

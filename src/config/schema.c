@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "cfg.h"
+#include "vdtest/road.h"
 #include "vdtest/sim.h"
 #include "vdtest/maneuver.h"
 
@@ -1489,8 +1490,47 @@ static const cfg_key road_keys[] = {
     NUM(RP, crossfall, VD_DIM_NONE, R_CC(-0.5, 0.5)),
     {.name = "bumps", .kind = K_CUSTOM, .fn = bind_bumps},
     {.name = "friction_zones", .kind = K_CUSTOM, .fn = bind_zones},
+    {.name = "closed", .kind = K_BOOL, .off = offsetof(RP, closed)},
 };
 static const cfg_table t_road = TABLE(road_keys);
+
+/* road.closed: the centre line must be a lap -- end where it starts, with
+ * the same heading -- within 1 mm and 1e-6 rad (a lap made by hand from
+ * lengths and radii written to 12 digits closes to ~1e-9 m; a real mistake
+ * is metres or degrees off). Checked on the geometry as the road evaluates
+ * it (vd_road_init). */
+#define CLOSE_TOL_M 1e-3
+#define CLOSE_TOL_RAD 1e-6
+static void check_closed_road(cfg_binder *b, const cfg_node *root, const vd_scenario *sc)
+{
+    const vd_road_params *rp = &sc->road;
+    const cfg_entry *er = cfg_map_find(root, "road");
+    const cfg_entry *ec = er && er->val->kind == CFG_MAP ? cfg_map_find(er->val, "closed") : NULL;
+    if (!rp->closed || !ec)
+        return;
+    if (rp->n_segments <= 0) {
+        cfg_bind_error(b, ec->val, "road.closed: a closed course needs road.centerline "
+                                   "(segments that end where they start)");
+        return;
+    }
+    vd_road *r = malloc(sizeof *r);
+    if (!r) {
+        cfg_bind_error(b, ec->val, "road.closed: out of memory");
+        return;
+    }
+    vd_road_init(r, rp);
+    int n = r->n;
+    double gap = hypot(r->x0[n] - r->x0[0], r->y0[n] - r->y0[0]);
+    double turn = r->h0[n] - r->h0[0], laps = round(turn / (2.0 * PI));
+    double dh = turn - 2.0 * PI * laps;
+    if (!(gap <= CLOSE_TOL_M) || !(fabs(dh) <= CLOSE_TOL_RAD) || laps == 0.0)
+        cfg_bind_error(b, ec->val,
+                       "road.closed: the centre line does not close: it ends %.6g m from its "
+                       "start and turns %.9g deg in all (expected the start point within 1 mm "
+                       "and a whole, non-zero number of turns within 1e-6 rad)",
+                       gap, turn * 180.0 / PI);
+    free(r);
+}
 
 static void set_format(void *f, int v)
 {
@@ -1624,6 +1664,7 @@ void cfg_bind_scenario(cfg_binder *b, cfg_node *root, vd_scenario *sc)
     bind_map(b, &cfg_scenario_table, root, sc, "", "scenario");
     if (root->kind != CFG_MAP)
         return;
+    check_closed_road(b, root, sc);
     /* maneuver is required: without it the maneuver map was never bound */
     const cfg_entry *ex = cfg_map_find(root, "external");
     if (ex && ex->val->kind == CFG_MAP && !(sc->external.end >= sc->external.start)) {

@@ -146,6 +146,7 @@ void vd_course_build(const vd_scenario *sc, const vd_vehicle_params *veh, const 
     case VD_MAN_PATH:
         if (mp->path_offset.n > 0)
             c->table = &mp->path_offset;
+        c->lap = road->closed ? road->lap : 0.0; /* the same offsets every lap */
         c->s_begin = s0;
         c->s_end = 1e30;
         break;
@@ -229,6 +230,10 @@ void vd_course_offset(const vd_course *c, double s, double *r, double *dr, doubl
     }
     if (c->table) {
         double d;
+        if (c->lap > 0.0) {
+            s = fmod(s, c->lap);
+            s = s < 0.0 ? s + c->lap : s;
+        }
         *r = vd_curve_eval_d(c->table, s, &d);
         *dr = d;
         return;

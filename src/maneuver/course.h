@@ -27,6 +27,7 @@ typedef struct vd_course {
     double hs0[VD_COURSE_MAX_PIECES], hs1[VD_COURSE_MAX_PIECES], hr[VD_COURSE_MAX_PIECES];
     /* explicit offset table (path maneuver) */
     const vd_curve *table;
+    double lap; /* closed course: the table is the lap's, station modulo lap [m]; else 0 */
 } vd_course;
 
 /* Build cones and set-point path for the scenario's maneuver type. */

@@ -105,7 +105,11 @@ static void where_on_course(const vd_model *m, vd_man_state *ms)
     if (ms->at_valid && ms->at_t == m->s.t)
         return;
     vd_model_cg(m, ms->at_cg);
-    vd_road_project(m->road, ms->at_cg[0], ms->at_cg[1], &ms->hint, &ms->at_s, &ms->at_r);
+    double s_lap;
+    vd_road_project(m->road, ms->at_cg[0], ms->at_cg[1], &ms->hint, &s_lap, &ms->at_r);
+    /* a closed course: the lap's station made continuous (the first lap
+     * starts at 0; a point just behind the start line is at -x) */
+    ms->at_s = vd_road_unwrap(m->road, s_lap, ms->at_valid ? ms->at_s : 0.0);
     vd_course_offset(&ms->course, ms->at_s, &ms->at_rd, &ms->at_drd, &ms->at_ddrd);
     ms->at_t = m->s.t;
     ms->at_valid = 1;
@@ -739,6 +743,11 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
         kpi(res, "max_path_error_m", ms->max_path_err);
         kpi(res, "entry_speed_kmh", ms->passed_begin ? ms->entry_speed * KMH : NAN);
         kpi(res, "min_speed_kmh", ms->min_speed < 1e29 ? ms->min_speed * KMH : NAN);
+        if (mp->type == VD_MAN_PATH) { /* how far, and on a closed course how many laps */
+            kpi(res, "distance_m", ms->at_s);
+            kpi(res, "laps_completed", m->road->closed ? floor(ms->at_s / m->road->lap) : NAN);
+            kpi(res, "mean_speed_kmh", m->s.t > 0 ? ms->at_s / m->s.t * KMH : NAN);
+        }
         break;
     }
     res->n_hit_cones = 0;

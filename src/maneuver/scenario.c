@@ -102,6 +102,9 @@ static const char *const bit_kpis[] = {"ay_initial_mps2", "speed_initial_kmh", "
                                        "path_deviation_m"};
 static const char *const course_kpis[] = {"cone_hits", "max_path_error_m", "entry_speed_kmh",
                                           "min_speed_kmh"};
+/* a path maneuver also reports how far it went (and, on a closed course,
+ * the whole laps; NaN on an open road) */
+static const char *const path_kpis[] = {"distance_m", "laps_completed", "mean_speed_kmh"};
 static const char *const circle_kpis[] = {
     "understeer_gradient_deg_per_g", "steer_gradient_deg_per_g", "roll_gradient_deg_per_g",
     "sideslip_gradient_deg_per_g", "max_steady_ay_mps2", "max_radius_error_pct"};
@@ -124,8 +127,11 @@ int vd_maneuver_kpi_names(vd_maneuver_type t, const char **names, int max)
             names[n++] = "max_pass_speed_kmh";
         break;
     case VD_MAN_SLALOM:
-    case VD_MAN_ISO3888_1:
-    case VD_MAN_PATH: ADD(course_kpis); break;
+    case VD_MAN_ISO3888_1: ADD(course_kpis); break;
+    case VD_MAN_PATH:
+        ADD(course_kpis);
+        ADD(path_kpis);
+        break;
     case VD_MAN_SINE_DWELL: ADD(sine_kpis); break;
     case VD_MAN_BRAKING_TURN: ADD(bit_kpis); break;
     case VD_MAN_OPEN_LOOP: break;

@@ -32,6 +32,13 @@
  * give the nearest point. A moving point costs one segment: O(1), no
  * allocation, no I/O.
  *
+ * Closed course (a lap). The centre line is stored once and has no straight
+ * continuations: the walk goes on from the last segment to the first and
+ * back, the clearances see the pieces on both sides of the lap joint as
+ * neighbours, the scan has no rays, and stations wrap modulo the lap length
+ * (the projection answers in [0, lap); vd_road_unwrap makes that continuous
+ * over the laps). Nothing grows with the laps driven.
+ *
  * Surface. z = grade s + crossfall r + bumps (raised cosine in s and r).
  * dP/ds = T (1 - kappa r), dP/dr = N, so the inertial gradient is
  * T z_s / (1 - kappa r) + N z_r and the normal normalise(-grad z, 1). */
@@ -459,6 +466,8 @@ static void scan(const vd_road *r, double px, double py, int elem, foot *f)
         seg_nearest(r, j, px, py, f);
     }
     foot q;
+    if (r->closed)
+        return; /* a lap has no straight continuations */
     if (elem != -1) {
         ray_foot(r, 0, px, py, &q);
         consider(f, &q);
@@ -489,28 +498,33 @@ static void locate(const vd_road *r, double px, double py, int *hint, foot *f)
             if (dir > 0) { /* turned back: the joint */
                 seg_end_foot(r, i, 0, px, py, f);
                 elem = i;
-            } else if (i == 0) {
+            } else if (i == 0 && !r->closed) {
                 ray_foot(r, 0, px, py, f);
                 elem = -1;
-            } else {
-                i--;
+            } else { /* a lap: from the first segment back to the last */
+                i = i == 0 ? n - 1 : i - 1;
                 dir = -1;
             }
         } else {
             if (dir < 0) {
                 seg_end_foot(r, i, 1, px, py, f);
                 elem = i;
-            } else if (i == n - 1) {
+            } else if (i == n - 1 && !r->closed) {
                 ray_foot(r, 1, px, py, f);
                 elem = n;
-            } else {
-                i++;
+            } else { /* a lap: from the last segment on to the first */
+                i = i == n - 1 ? 0 : i + 1;
                 dir = 1;
             }
         }
     }
     if (elem == -2) { /* cannot happen (the walk turns at most once); be safe */
-        ray_foot(r, 0, px, py, f);
+        if (r->closed) {
+            seg_end_foot(r, 0, 0, px, py, f);
+            elem = 0;
+        } else {
+            ray_foot(r, 0, px, py, f);
+        }
         f->ok = 0;
     }
     double clear = elem == -1 ? r->clear_before : elem == n ? r->clear_after : 0.0;
@@ -526,6 +540,8 @@ static void locate(const vd_road *r, double px, double py, int *hint, foot *f)
     }
     if (!(f->ok && f->d2 < clear * clear))
         scan(r, px, py, elem, f);
+    if (r->closed && f->s >= r->lap)
+        f->s -= r->lap; /* the end of the last segment is the lap's start */
     if (hint)
         *hint = f->seg;
 }
@@ -594,22 +610,28 @@ static void curve_piece(piece *q, double xa, double ya, double xb, double yb, do
  * T < pi/2 and curvature <= K, D < cos(T) / K (a second foot inside the
  * window would be at least that far: (C2 - C1).T1 >= ds cos T against
  * |sin(h2 - h1)| <= K ds) and D is less than half the distance from p to
- * every piece outside the window. The best window of each piece is kept. */
-static void init_clearance(piece *pc, int np)
+ * every piece outside the window. The best window of each piece is kept.
+ * On a closed course the pieces are taken in lap order around p (position
+ * j holds piece (base + j) mod np, p in the middle), so a window may reach
+ * across the lap joint. */
+static void init_clearance(piece *pc, int np, int closed)
 {
     static const int MAXW = 64;
     for (int p = 0; p < np; p++) {
         double dist[MAX_PIECES], pre[MAX_PIECES], suf[MAX_PIECES];
-        for (int q = 0; q < np; q++) {
-            double d = q == p ? BIG : piece_dist(&pc[p], &pc[q]) - pc[p].rho - pc[q].rho;
-            dist[q] = d > 0.0 ? d : 0.0;
+        int base = closed ? p - np / 2 : 0;
+#define AT(j) (&pc[((base) + (j) + np) % np])
+        for (int j = 0; j < np; j++) {
+            const piece *q = AT(j);
+            double d = q == &pc[p] ? BIG : piece_dist(&pc[p], q) - pc[p].rho - q->rho;
+            dist[j] = d > 0.0 ? d : 0.0;
         }
         for (int q = 0; q < np; q++)
             pre[q] = q && pre[q - 1] < dist[q] ? pre[q - 1] : dist[q];
         for (int q = np - 1; q >= 0; q--)
             suf[q] = q < np - 1 && suf[q + 1] < dist[q] ? suf[q + 1] : dist[q];
         double best = 0.0, th = pc[p].tau, km = pc[p].kmax;
-        int a = p, b = p;
+        int a = p - base, b = a;
         for (int w = 0; w < MAXW && th < 0.5 * PI; w++) {
             double adj = km > 0.0 ? vd_cos(th) / km : BIG;
             double out = BIG;
@@ -623,15 +645,16 @@ static void init_clearance(piece *pc, int np)
                 break;
             if (a > 0) {
                 a--;
-                th += pc[a].tau;
-                km = pc[a].kmax > km ? pc[a].kmax : km;
+                th += AT(a)->tau;
+                km = AT(a)->kmax > km ? AT(a)->kmax : km;
             }
             if (b < np - 1) {
                 b++;
-                th += pc[b].tau;
-                km = pc[b].kmax > km ? pc[b].kmax : km;
+                th += AT(b)->tau;
+                km = AT(b)->kmax > km ? AT(b)->kmax : km;
             }
         }
+#undef AT
         *pc[p].clear = best;
     }
 }
@@ -835,11 +858,18 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
         r->clear_before = r->clear_after = BIG;
         return;
     }
+    if (p->closed) { /* a lap: no continuations, the joint is inside the line */
+        r->closed = 1;
+        r->lap = r->s0[n];
+        memmove(pc, pc + 1, (size_t)(npc - 1) * sizeof pc[0]);
+        init_clearance(pc, npc - 1, 1);
+        return;
+    }
     pc[0] = (piece){r->x0[0], r->y0[0], -r->seg[0].c, -r->seg[0].sn, pinf, 0.0, 0.0, 0.0, 1,
                     &r->clear_before};
     pc[npc++] = (piece){r->x0[n], r->y0[n], r->seg[n].c, r->seg[n].sn, pinf, 0.0, 0.0, 0.0, 1,
                         &r->clear_after};
-    init_clearance(pc, npc);
+    init_clearance(pc, npc, 0);
 }
 
 /* ---- the public queries ----------------------------------------------------------- */
@@ -848,6 +878,11 @@ void vd_road_point(const vd_road *r, double s, double off, double *x, double *y,
 {
     int n = r->n;
     double cx, cy, c, sn, h, k = 0.0;
+    if (r->closed) { /* any lap's station: the first lap's (NaN stays NaN) */
+        s = fmod(s, r->lap);
+        s = s < 0.0 ? s + r->lap : s;
+        s = s >= r->lap ? 0.0 : s;
+    }
     if (n == 0 || s < 0.0 || s > r->s0[n]) {
         int e = n == 0 || s < 0.0 ? 0 : n;
         double u = s - r->s0[e];
@@ -883,6 +918,13 @@ void vd_road_project(const vd_road *r, double x, double y, int *hint, double *s,
     locate(r, x, y, hint, &f);
     *s = f.s;
     *off = (y - f.y) * f.c - (x - f.x) * f.sn;
+}
+
+double vd_road_unwrap(const vd_road *r, double s, double near)
+{
+    if (!r->closed)
+        return s;
+    return s + floor((near - s) / r->lap + 0.5) * r->lap;
 }
 
 /* raised cosine (1 + cos(2 pi d / e)) / 2 for |d| < e / 2, and its slope */
