@@ -125,6 +125,7 @@ clang:
 
 bench: $(BUILD)/vdtest
 	$(BUILD)/vdtest bench
+	sh tests/bench/memory.sh $(BUILD)/vdtest
 
 demo: $(BUILD)/vdtest
 	$(BUILD)/vdtest run
