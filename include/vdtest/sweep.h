@@ -222,21 +222,30 @@ typedef struct vd_sweep_point {
     int has_trace;
 } vd_sweep_point;
 
-/* The results table being built: KPI names in order of first appearance. */
+/* The results table being built: KPI names in order of first appearance
+ * and the verdict counts. It holds nothing per point, so a sweep's master
+ * stays flat in the grid size: the table is made in two passes over the
+ * point files, the first collects the names (the header), the second
+ * writes the rows (vd_sweep_table_csv_row) as it reads them again. */
 typedef struct vd_sweep_table {
     const vd_sweep_manifest *m;
     long long first, end;
-    vd_sweep_point *pts; /* end - first */
+    long long n_pass, n_fail, n_error; /* points counted (vd_sweep_table_count) */
     int n_names, cap_names;
     char **names;
+    int frozen; /* the header is written: a KPI name not seen before is an error */
 } vd_sweep_table;
 
 /* Read point file `path` into *pt (names interned into t). Checks the id,
  * the manifest hash and the values against the manifest; a missing,
  * truncated or foreign file is an error (VD_ERR_INPUT, message in err).
- * need_trace: also require its trace (--traces). */
+ * need_trace: also require its trace (--traces). Free *pt with
+ * vd_sweep_point_free. */
 vd_status vd_sweep_read_point(vd_sweep_table *t, const char *path, long long id,
                               int need_trace, vd_sweep_point *pt, vd_error *err);
+void vd_sweep_point_free(vd_sweep_point *pt);
+/* First pass: count the point's verdict (its names are interned already). */
+void vd_sweep_table_count(vd_sweep_table *t, const vd_sweep_point *pt);
 /* Is the point file complete and of this sweep? (--resume) */
 int vd_sweep_point_done(const vd_sweep_manifest *m, const char *dir, long long id,
                         int need_trace);
@@ -244,11 +253,13 @@ int vd_sweep_point_done(const vd_sweep_manifest *m, const char *dir, long long i
 void vd_sweep_table_init(vd_sweep_table *t, const vd_sweep_manifest *m, long long first,
                          long long end);
 void vd_sweep_table_free(vd_sweep_table *t);
-/* Write the table as CSV text: header "point,<axis paths>,verdict,reason,
- * <KPI names>", one row per point in id order; KPIs in the shortest form
- * that reads back to the same double, empty for null; fields quoted as
- * RFC 4180 asks. Returns malloc'd text or NULL (out of memory). */
-char *vd_sweep_table_csv(const vd_sweep_table *t, size_t *len);
+/* The table as CSV text: header "point,<axis paths>,verdict,reason,<KPI
+ * names>" (after the first pass; it freezes the names), then one row per
+ * point in id order; KPIs in the shortest form that reads back to the same
+ * double, empty for null; fields quoted as RFC 4180 asks. Each returns
+ * malloc'd text (NUL-terminated, *len bytes) or NULL (out of memory). */
+char *vd_sweep_table_csv_header(vd_sweep_table *t, size_t *len);
+char *vd_sweep_table_csv_row(const vd_sweep_table *t, const vd_sweep_point *pt, size_t *len);
 
 /* Copy a point file (tmp + fsync + rename). */
 vd_status vd_sweep_copy_file(const char *from, const char *to, vd_error *err);

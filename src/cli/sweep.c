@@ -201,54 +201,93 @@ static int lock_dir(const char *dir, int *fd_out)
     return 0;
 }
 
-/* Read every point of [first, end) into the table; the first problem in err. */
+/* The point file of id (its shard's directory when merging). */
+static vd_status point_file(char *path, size_t n, const char *const *dirs, const int *dir_of,
+                            long long first, long long id, vd_error *err)
+{
+    const char *dir = dirs[dir_of ? dir_of[id - first] : 0];
+    if (vd_sweep_point_path(path, n, dir, id) != 0)
+        return vd_error_set(err, VD_ERR_INPUT, dir, 0, 0, "path too long");
+    return VD_OK;
+}
+
+/* The table's first pass: every point of [first, end) is read and checked,
+ * its KPI names and verdict counted (nothing kept per point); the first
+ * problem in err. */
 static vd_status read_table(vd_sweep_table *t, const char *const *dirs, const int *dir_of,
                             long long first, int need_trace, long long *bad_id, vd_error *err)
 {
     for (long long id = t->first; id < t->end; id++) {
         char path[PATH_MAX];
-        const char *dir = dirs[dir_of ? dir_of[id - first] : 0];
-        if (vd_sweep_point_path(path, sizeof path, dir, id) != 0) {
-            *bad_id = id;
-            return vd_error_set(err, VD_ERR_INPUT, dir, 0, 0, "path too long");
-        }
-        vd_status st = vd_sweep_read_point(t, path, id, need_trace, &t->pts[id - t->first], err);
+        vd_sweep_point pt;
+        vd_status st = point_file(path, sizeof path, dirs, dir_of, first, id, err);
+        if (st == VD_OK)
+            st = vd_sweep_read_point(t, path, id, need_trace, &pt, err);
         if (st != VD_OK) {
             *bad_id = id;
             return st;
         }
+        vd_sweep_table_count(t, &pt);
+        vd_sweep_point_free(&pt);
     }
     return VD_OK;
 }
 
-static vd_status write_table(const vd_sweep_table *t, const char *dir, vd_error *err)
+/* The second pass: DIR/results.csv streamed row by row as the points are
+ * read again, to DIR/results.csv.tmp.PID, then fsync and rename (a table
+ * under the final name is always whole). */
+static vd_status write_table(vd_sweep_table *t, const char *const *dirs, const int *dir_of,
+                             long long first, const char *dir, vd_error *err)
 {
-    char path[PATH_MAX];
+    char path[PATH_MAX], tmp[PATH_MAX + 32];
     int k = snprintf(path, sizeof path, "%s/results.csv", dir);
     if (k < 0 || (size_t)k >= sizeof path)
         return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "path too long");
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (!f)
+        return vd_error_set(err, VD_ERR_IO, path, 0, 0, "cannot create %s: %s", tmp,
+                            strerror(errno));
+    vd_status st = VD_OK;
     size_t len = 0;
-    char *csv = vd_sweep_table_csv(t, &len);
-    if (!csv)
-        return vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
-    vd_status st = vd_write_file_atomic(path, csv, len, err);
-    free(csv);
+    char *text = vd_sweep_table_csv_header(t, &len);
+    if (!text || fwrite(text, 1, len, f) != len)
+        st = text ? vd_error_set(err, VD_ERR_IO, path, 0, 0, "write failed: %s", strerror(errno))
+                  : vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+    free(text);
+    for (long long id = t->first; st == VD_OK && id < t->end; id++) {
+        char pp[PATH_MAX];
+        vd_sweep_point pt;
+        st = point_file(pp, sizeof pp, dirs, dir_of, first, id, err);
+        if (st == VD_OK)
+            st = vd_sweep_read_point(t, pp, id, 0, &pt, err);
+        if (st != VD_OK)
+            break;
+        text = vd_sweep_table_csv_row(t, &pt, &len);
+        vd_sweep_point_free(&pt);
+        if (!text)
+            st = vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+        else if (fwrite(text, 1, len, f) != len)
+            st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "write failed: %s", strerror(errno));
+        free(text);
+    }
+    if (st == VD_OK && (fflush(f) != 0 || fsync(fileno(f)) != 0))
+        st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "write failed: %s", strerror(errno));
+    if (fclose(f) != 0 && st == VD_OK)
+        st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "close failed: %s", strerror(errno));
+    if (st == VD_OK && rename(tmp, path) != 0)
+        st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "rename failed: %s", strerror(errno));
+    if (st != VD_OK)
+        unlink(tmp);
     return st;
 }
 
 static void count_verdicts(const vd_sweep_table *t, long long *pass, long long *fail,
                            long long *error)
 {
-    *pass = *fail = *error = 0;
-    for (long long i = 0; i < t->end - t->first; i++) {
-        const char *v = t->pts[i].verdict;
-        if (strcmp(v, "pass") == 0)
-            ++*pass;
-        else if (strcmp(v, "fail") == 0)
-            ++*fail;
-        else
-            ++*error;
-    }
+    *pass = t->n_pass;
+    *fail = t->n_fail;
+    *error = t->n_error;
 }
 
 int vd_cmd_sweep(int argc, char **argv)
@@ -465,11 +504,6 @@ int vd_cmd_sweep(int argc, char **argv)
         goto cleanup;
     }
     vd_sweep_table_init(&t, &m, shard.first, shard.end);
-    if (n > 0 && !t.pts) {
-        fprintf(stderr, "vdtest sweep: out of memory\n");
-        rc = VD_EXIT_INTERNAL;
-        goto cleanup;
-    }
     const char *dirs[1] = {dir};
     long long bad_id = -1;
     if (read_table(&t, dirs, NULL, shard.first, a.traces, &bad_id, &err) != VD_OK) {
@@ -478,7 +512,7 @@ int vd_cmd_sweep(int argc, char **argv)
         rc = VD_EXIT_INTERNAL;
         goto cleanup;
     }
-    if (write_table(&t, dir, &err) != VD_OK) {
+    if (write_table(&t, dirs, NULL, shard.first, dir, &err) != VD_OK) {
         vd_print_error(&err);
         rc = VD_EXIT_INTERNAL;
         goto cleanup;
@@ -489,8 +523,8 @@ int vd_cmd_sweep(int argc, char **argv)
     if (stats.skipped > 0)
         snprintf(now, sizeof now, "; %lld run now, %lld already done", stats.ran,
                  stats.skipped);
-    /* peak resident sets (ru_maxrss, KiB): this process with the whole
-     * table built, and the largest worker -- flat in the grid size */
+    /* peak resident sets (ru_maxrss, KiB): this process, which made the
+     * table, and the largest worker -- flat in the grid size */
     struct rusage ru;
     memset(&ru, 0, sizeof ru);
     getrusage(RUSAGE_SELF, &ru);
@@ -707,11 +741,6 @@ int vd_cmd_merge(int argc, char **argv)
             dir_of[id] = i;
     }
     vd_sweep_table_init(&t, &sh[0].m, 0, N);
-    if (!t.pts) {
-        fprintf(stderr, "vdtest merge: out of memory\n");
-        rc = VD_EXIT_INTERNAL;
-        goto cleanup;
-    }
     long long bad_id = -1;
     if (read_table(&t, dirs, dir_of, 0, 0, &bad_id, &err) != VD_OK) {
         vd_print_error(&err);
@@ -768,7 +797,7 @@ int vd_cmd_merge(int argc, char **argv)
     }
     vd_sweep_shard whole = {1, 1, 0, N};
     if (vd_sweep_write_manifest(out, &id, &whole, dirs, n, &err) != VD_OK ||
-        write_table(&t, out, &err) != VD_OK) {
+        write_table(&t, (const char *const *)dirs, dir_of, 0, out, &err) != VD_OK) {
         vd_print_error(&err);
         rc = VD_EXIT_INTERNAL;
         goto cleanup;

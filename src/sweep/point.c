@@ -314,6 +314,8 @@ static int intern(vd_sweep_table *t, const char *name, int hint)
     for (int i = 0; i < t->n_names; i++)
         if (strcmp(t->names[i], name) == 0)
             return i;
+    if (t->frozen)
+        return -2; /* the header is out: the point file changed since the first pass */
     if (t->n_names == t->cap_names) {
         int nc = t->cap_names ? 2 * t->cap_names : 32;
         char **nv = realloc(t->names, (size_t)nc * sizeof *nv);
@@ -399,6 +401,13 @@ static vd_status check_point(const vd_sweep_manifest *m, vd_sweep_table *t,
     memcpy(pt->reason, reason->string, rl + 1);
     for (int i = 0; i < kpis->n; i++) {
         int k = intern(t, kpis->keys[i], i);
+        if (k == -2) {
+            vd_sweep_point_free(pt);
+            return vd_error_set(err, VD_ERR_INPUT, path, 0, 0,
+                                "KPI '%.80s' appeared while the table was written (the file "
+                                "changed)",
+                                kpis->keys[i]);
+        }
         if (k < 0)
             goto oom;
         pt->kpi[i] = k;
@@ -446,6 +455,14 @@ int vd_sweep_point_done(const vd_sweep_manifest *m, const char *dir, long long i
 
 /* ---- the table ------------------------------------------------------------------ */
 
+void vd_sweep_point_free(vd_sweep_point *pt)
+{
+    free(pt->reason);
+    free(pt->kpi);
+    free(pt->value);
+    memset(pt, 0, sizeof *pt);
+}
+
 void vd_sweep_table_init(vd_sweep_table *t, const vd_sweep_manifest *m, long long first,
                          long long end)
 {
@@ -453,19 +470,20 @@ void vd_sweep_table_init(vd_sweep_table *t, const vd_sweep_manifest *m, long lon
     t->m = m;
     t->first = first;
     t->end = end;
-    if (end > first)
-        t->pts = calloc((size_t)(end - first), sizeof *t->pts);
+}
+
+void vd_sweep_table_count(vd_sweep_table *t, const vd_sweep_point *pt)
+{
+    if (strcmp(pt->verdict, "pass") == 0)
+        t->n_pass++;
+    else if (strcmp(pt->verdict, "fail") == 0)
+        t->n_fail++;
+    else
+        t->n_error++;
 }
 
 void vd_sweep_table_free(vd_sweep_table *t)
 {
-    if (t->pts)
-        for (long long i = 0; i < t->end - t->first; i++) {
-            free(t->pts[i].reason);
-            free(t->pts[i].kpi);
-            free(t->pts[i].value);
-        }
-    free(t->pts);
     for (int i = 0; i < t->n_names; i++)
         free(t->names[i]);
     free(t->names);
@@ -483,7 +501,7 @@ static void tput(tbuf *b, const char *s, size_t n)
     if (b->failed)
         return;
     if (b->len + n + 1 > b->cap) {
-        size_t nc = b->cap ? b->cap : 65536;
+        size_t nc = b->cap ? b->cap : 1024;
         while (nc < b->len + n + 1)
             nc *= 2;
         char *np = realloc(b->p, nc);
@@ -535,7 +553,17 @@ static void tnumber(tbuf *b, double v)
     tput(b, s, strlen(s));
 }
 
-char *vd_sweep_table_csv(const vd_sweep_table *t, size_t *len)
+static char *tdone(tbuf *b, size_t *len)
+{
+    if (b->failed) {
+        free(b->p);
+        return NULL;
+    }
+    *len = b->len;
+    return b->p;
+}
+
+char *vd_sweep_table_csv_header(vd_sweep_table *t, size_t *len)
 {
     tbuf b = {0};
     const vd_sweep_manifest *m = t->m;
@@ -550,41 +578,35 @@ char *vd_sweep_table_csv(const vd_sweep_table *t, size_t *len)
         tfield(&b, t->names[k]);
     }
     tput(&b, "\n", 1);
-    double *row = malloc((size_t)(t->n_names + 1) * sizeof *row);
-    if (!row) {
-        free(b.p);
-        return NULL;
-    }
-    for (long long i = 0; i < t->end - t->first; i++) {
-        const vd_sweep_point *p = &t->pts[i];
-        char id[32];
-        int k = snprintf(id, sizeof id, "%lld", t->first + i);
-        tput(&b, id, (size_t)k);
-        for (int a = 0; a < m->n_axes; a++) {
-            tput(&b, ",", 1);
-            tfield(&b, vd_sweep_manifest_value(m, a, t->first + i));
-        }
+    t->frozen = 1;
+    return tdone(&b, len);
+}
+
+char *vd_sweep_table_csv_row(const vd_sweep_table *t, const vd_sweep_point *p, size_t *len)
+{
+    tbuf b = {0};
+    const vd_sweep_manifest *m = t->m;
+    char id[32];
+    int k = snprintf(id, sizeof id, "%lld", p->id);
+    tput(&b, id, (size_t)k);
+    for (int a = 0; a < m->n_axes; a++) {
         tput(&b, ",", 1);
-        tfield(&b, p->verdict);
+        tfield(&b, vd_sweep_manifest_value(m, a, p->id));
+    }
+    tput(&b, ",", 1);
+    tfield(&b, p->verdict);
+    tput(&b, ",", 1);
+    tfield(&b, p->reason ? p->reason : "");
+    for (int c = 0; c < t->n_names; c++) {
+        double v = NAN; /* the point's value of KPI c, if it has one */
+        for (int q = 0; q < p->n_kpis; q++)
+            if (p->kpi[q] == c)
+                v = p->value[q];
         tput(&b, ",", 1);
-        tfield(&b, p->reason ? p->reason : "");
-        for (int c = 0; c < t->n_names; c++)
-            row[c] = NAN;
-        for (int c = 0; c < p->n_kpis; c++)
-            row[p->kpi[c]] = p->value[c];
-        for (int c = 0; c < t->n_names; c++) {
-            tput(&b, ",", 1);
-            tnumber(&b, row[c]);
-        }
-        tput(&b, "\n", 1);
+        tnumber(&b, v);
     }
-    free(row);
-    if (b.failed) {
-        free(b.p);
-        return NULL;
-    }
-    *len = b.len;
-    return b.p;
+    tput(&b, "\n", 1);
+    return tdone(&b, len);
 }
 
 vd_status vd_sweep_copy_file(const char *from, const char *to, vd_error *err)
