@@ -160,6 +160,7 @@ bench: $(BUILD)/vdtest
 	$(BUILD)/vdtest bench
 	python3 tests/bench/profile.py $(BUILD)/vdtest scenarios/iso-slalom-55.yaml \
 	    scenarios/iso3888-1-dlc-80.yaml scenarios/braking-100-0-abs.yaml
+	sh tests/bench/memory.sh $(BUILD)/vdtest
 
 demo: $(BUILD)/vdtest
 	$(BUILD)/vdtest run
