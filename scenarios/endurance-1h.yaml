@@ -72,10 +72,10 @@ simulation:
   output_rate: 10 Hz         # 36,000 rows: the laps' motion (corners last 5-10 s) at a tenth of the ISO tests' trace cost
   format: csv.gz
   # the car's motion, the driver's commands, the powertrain and the tire
-  # side forces and loads (25 of the 39 default signals: no s/r, which
-  # repeat X/Y, no per-wheel Fx, slip or spin): what an hour of laps can go
-  # wrong in, and a golden of ~260 KiB at its 1 Hz (golden/endurance-1h/)
-  signals: [X, Y, yaw, roll, pitch, vx, vy, ax, ay, yaw_vel, sideslip, stw_angle, throttle,
+  # side forces and loads (27 of the 39 default signals: no per-wheel Fx,
+  # slip or spin): what an hour of laps can go wrong in, station s continuous
+  # over the laps, and a golden of ~280 KiB at its 1 Hz (golden/endurance-1h/)
+  signals: [s, r, X, Y, yaw, roll, pitch, vx, vy, ax, ay, yaw_vel, sideslip, stw_angle, throttle,
             brake_pedal, eng_torq, engine_rps, gear, Fy_FL, Fy_FR, Fy_RL, Fy_RR, Fz_FL, Fz_FR,
             Fz_RL, Fz_RR]
 criteria:

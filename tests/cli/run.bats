@@ -350,3 +350,30 @@ PY
     [ "$(json o/summary.json 'j["trace"]')" = "None" ]
     [ "$(json o/summary.json 'j["verdict"]')" = "fail" ]
 }
+
+@test "trace s and r are the CG's station and offset on the road, continuous over the laps" {
+    # the closed 1988 m course of endurance-1h for 120 s (more than a lap):
+    # s must grow with the distance driven, r stay within the path error
+    run "$VDTEST" run "$SRC/scenarios/endurance-1h.yaml" --set simulation.duration=120s \
+        --set 'simulation.signals=[s, r, X, Y]' -o "$BATS_TEST_TMPDIR/sr"
+    [ "$status" -eq 0 ]
+    python3 - "$BATS_TEST_TMPDIR/sr" <<'PY'
+import csv, gzip, json, math, sys
+d = sys.argv[1]
+rows = list(csv.reader(gzip.open(d + "/trace.csv.gz", "rt")))[2:]
+t, s, r, x, y = zip(*[[float(v) for v in row] for row in rows])
+k = json.load(open(d + "/summary.json"))["kpis"]
+# monotonic: the car never drives backwards (10 Hz rows, 0.1 s apart)
+assert all(b > a for a, b in zip(s, s[1:])), "station not increasing"
+# past the lap length: continuous, not wrapped to [0, lap)
+assert s[-1] > 1988.4, s[-1]
+# the station advances by the CG's path length: equal within the offset's
+# effect on the path length (|r| <= 0.05 m on R >= 50 m: < 0.1 %)
+path = sum(math.hypot(x2 - x1, y2 - y1) for x1, y1, x2, y2 in zip(x, y, x[1:], y[1:]))
+assert abs(s[-1] - path) < 2e-3 * path, (s[-1], path)
+assert abs(s[-1] - k["distance_m"]) < 2e-3 * k["distance_m"], (s[-1], k["distance_m"])
+# off the straight start the offset is not Y: the course turns
+assert max(abs(v) for v in r) <= k["max_path_error_m"] + 0.05
+assert max(abs(v) for v in y) > 100
+PY
+}
