@@ -140,14 +140,16 @@ asan:
 # possible) fails. Uses the main build (optimised, with -g), as shipped.
 VALGRIND = valgrind -q --error-exitcode=99 --leak-check=full \
 	--show-leak-kinds=definite,indirect,possible --errors-for-leak-kinds=definite,indirect,possible
-valgrind: $(BUILD)/vdtest $(BUILD)/vdtest-tests
+valgrind: $(BUILD)/vdtest $(BUILD)/vdtest-tests $(BUILD)/badinput
 	rm -rf $(BUILD)/valgrind && mkdir -p $(BUILD)/valgrind
 	VDTEST_SRCDIR=$(CURDIR) $(VALGRIND) \
 	    --log-file=$(BUILD)/valgrind/unit.%p.log $(BUILD)/vdtest-tests
 	VDTEST=$(CURDIR)/tests/valgrind/vdtest-vg VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest \
-	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind bats tests/cli
+	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind VDTEST_VALGRIND=1 bats --jobs 2 tests/cli
+	VDTEST=$(CURDIR)/tests/valgrind/vdtest-vg VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest \
+	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind BADINPUT_TIMEOUT=120 $(BUILD)/badinput $(CURDIR)
 	VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind \
-	    tests/valgrind/vdtest-vg check -q scenarios/*.yaml
+	    tests/valgrind/vdtest-vg check -q $(filter-out scenarios/endurance-1h.yaml,$(wildcard scenarios/*.yaml))
 	sh tests/valgrind/check-logs.sh $(BUILD)/valgrind
 
 # The same tree built and tested with clang (warnings are errors there too).

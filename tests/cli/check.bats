@@ -21,8 +21,19 @@ scale() { awk -v x="$1" -v f="$2" 'BEGIN { printf "%.6f", x * f }'; }
 top_num() { awk -v k="$2" '$1 == k":" { print $2; exit }' "$1"; }
 # a number under the `maneuver:` block ("  cone_spacing: 23 m" -> 23)
 man_num() { awk -v k="$2" '/^maneuver:/ { m = 1; next } /^[^ #]/ { m = 0 } m && $1 == k":" { print $2; exit }' "$1"; }
+# the shipped scenarios; under valgrind (make valgrind sets VDTEST_VALGRIND;
+# ~50x slower) without the hour-long endurance run, 8 min per call there: it
+# runs whole natively, under ASan and at -O0, and under valgrind truncated
+# (run.bats, the station test)
+shipped() {
+    if [ -n "${VDTEST_VALGRIND:-}" ]; then
+        ls scenarios/*.yaml | grep -v '/endurance-1h\.yaml$'
+    else
+        ls scenarios/*.yaml
+    fi
+}
 # the scenarios of one vehicle file
-of_car() { grep -l "vehicle: ../vehicles/$1.yaml" scenarios/*.yaml; }
+of_car() { shipped | xargs grep -l "vehicle: ../vehicles/$1.yaml"; }
 # a private copy of one golden (and the tolerances) to damage
 golden_copy() {
     mkdir -p "$BATS_TEST_TMPDIR/g"
@@ -36,11 +47,11 @@ golden_copy() {
         [ -f "golden/$n/summary.json" ]
         [ -f "golden/$n/trace.csv.gz" ]
     done
-    run --separate-stderr "$VDTEST" check -q scenarios/*.yaml
+    mapfile -t sc < <(shipped)
+    run --separate-stderr "$VDTEST" check -q "${sc[@]}"
     echo "$output"
     [ "$status" -eq 0 ]
-    local n_sc
-    n_sc=$(ls scenarios/*.yaml | wc -l)
+    local n_sc=${#sc[@]}
     [[ "$output" == *"check: $n_sc scenarios, $n_sc passed, 0 failed, 0 stale, 0 errors"* ]]
     # the whole golden set stays small (a few MiB)
     [ "$(du -sk golden | cut -f1)" -lt 4096 ]

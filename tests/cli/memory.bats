@@ -38,5 +38,7 @@ peak_rss() {
     # least 2 bytes (540 KB) or per trace row of at least 10 bytes would
     # exceed it. And far below the 50 MiB bound of the contract.
     [ "$((b - a))" -lt 512 ]
-    [ "$b" -lt 51200 ]
+    # under valgrind (make valgrind) the RSS is valgrind's own, shadow
+    # memory included: only the growth is the program's
+    [ -n "${VDTEST_VALGRIND:-}" ] || [ "$b" -lt 51200 ]
 }

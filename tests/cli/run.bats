@@ -229,6 +229,8 @@ for line in sys.stdin:
 @test "every shipped scenario runs to a verdict (exit 0 or 1)" {
     for f in "$SRC"/scenarios/*.yaml; do
         name="$(basename "$f" .yaml)"
+        # under valgrind the hour-long run takes 8 min (see check.bats)
+        [ -n "${VDTEST_VALGRIND:-}" ] && [ "$name" = endurance-1h ] && continue
         run --separate-stderr "$VDTEST" run "$f" -o "o/$name"
         echo "$name: $status $stderr"
         [ "$status" -le 1 ]
