@@ -142,12 +142,13 @@ VALGRIND = valgrind -q --error-exitcode=99 --leak-check=full \
 	--show-leak-kinds=definite,indirect,possible --errors-for-leak-kinds=definite,indirect,possible
 valgrind: $(BUILD)/vdtest $(BUILD)/vdtest-tests $(BUILD)/badinput
 	rm -rf $(BUILD)/valgrind && mkdir -p $(BUILD)/valgrind
-	VDTEST_SRCDIR=$(CURDIR) $(VALGRIND) \
+	VDTEST_SRCDIR=$(CURDIR) VDTEST_VALGRIND=1 $(VALGRIND) \
 	    --log-file=$(BUILD)/valgrind/unit.%p.log $(BUILD)/vdtest-tests
 	VDTEST=$(CURDIR)/tests/valgrind/vdtest-vg VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest \
 	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind VDTEST_VALGRIND=1 bats --jobs 2 tests/cli
 	VDTEST=$(CURDIR)/tests/valgrind/vdtest-vg VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest \
-	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind BADINPUT_TIMEOUT=120 $(BUILD)/badinput $(CURDIR)
+	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind BADINPUT_TIMEOUT=120 BADINPUT_SAMPLE=16 \
+	    $(BUILD)/badinput $(CURDIR)
 	VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind \
 	    tests/valgrind/vdtest-vg check -q $(filter-out scenarios/endurance-1h.yaml,$(wildcard scenarios/*.yaml))
 	sh tests/valgrind/check-logs.sh $(BUILD)/valgrind

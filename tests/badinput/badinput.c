@@ -56,6 +56,9 @@
  *                        cases (does the run write nothing on exit 2?) the
  *                        first per file kind and mutation and every Nth
  *                        (default 128). 1: run every case (slow).
+ *   BADINPUT_SAMPLE      N: legal vehicle cases and sweep cases run only the
+ *                        first per file and mutation and every Nth (make
+ *                        valgrind: 16); all cases are still validated
  *   TMPDIR               where the scratch directory goes (default /dev/shm
  *                        if writable: a run fsyncs its trace, which on a
  *                        disk costs more than the run; else /tmp)
@@ -531,7 +534,7 @@ static const char *const mut_name[N_MUTS] = {
     "removed",    "duplicated",   "misspelt",  "unknown-key", "truncated",
     "bad-utf8",   "garbage",      "alias-bomb", "100MB"};
 
-enum { R_PENDING, R_REJECTED, R_LEGAL, R_FAILED };
+enum { R_PENDING, R_REJECTED, R_LEGAL, R_FAILED, R_SKIPPED /* sampled out (BADINPUT_SAMPLE) */ };
 
 typedef struct bcase {
     int file, mut;
@@ -614,6 +617,21 @@ static int split_number(const char *s, double *v, const char **unit)
     char *end;
     *v = strtod(s, &end);
     if (end == s || !isfinite(*v))
+        return 0;
+    /* a unit is one short token ("kg", "km/h", "kg*m^2") or two ("N m"):
+     * "1 h of laps of a 1988 m course" is text that starts with a number */
+    const char *u = end;
+    while (*u == ' ')
+        u++;
+    int tokens = 0;
+    for (const char *q = u; *q;) {
+        tokens++;
+        while (*q && *q != ' ')
+            q++;
+        while (*q == ' ')
+            q++;
+    }
+    if (tokens > 2 || strlen(u) > 12)
         return 0;
     *unit = end;
     return 1;
@@ -1112,6 +1130,11 @@ static char *join_cmd(char *const *a, int n)
 }
 
 static int rejected_runs_every = 128, legal_runs_every = 8;
+/* BADINPUT_SAMPLE=N (make valgrind: each process costs 0.5 s of start-up
+ * there): legal vehicle cases and sweep cases run the first per file and
+ * mutation and every Nth, not all; every case is still validated */
+static int sample_every = 1;
+static long vehicle_seen, sweep_seen;
 static const char *vehicle_base; /* the scenario vehicles run in */
 static int n_runs, n_exit3;
 static double secs_validate, secs_run, secs_sweep; /* wall time in the binary */
@@ -1431,6 +1454,9 @@ int main(int argc, char **argv)
     const char *t = getenv("BADINPUT_TIMEOUT");
     if (t && atof(t) > 0)
         timeout_s = atof(t);
+    t = getenv("BADINPUT_SAMPLE");
+    if (t && atoi(t) > 0)
+        sample_every = atoi(t);
     t = getenv("BADINPUT_RUN_EVERY");
     if (t && atoi(t) > 0)
         rejected_runs_every = legal_runs_every = atoi(t);
@@ -1498,8 +1524,15 @@ int main(int argc, char **argv)
         }
         if (files[fi].kind == K_SWEEP) {
             /* no `validate` for sweeps: the sweep itself, one point or a few */
-            for (int i = 0; i < n; i++)
-                run_case(&cases[b + i], RUN_SWEEP);
+            for (int i = 0; i < n; i++) {
+                int *first = &first_of[fi][cases[b + i].mut];
+                if (!*first || ++sweep_seen % sample_every == 0) {
+                    *first = 1;
+                    run_case(&cases[b + i], RUN_SWEEP);
+                } else {
+                    cases[b + i].result = R_SKIPPED;
+                }
+            }
         } else {
             validate_batch(idx, n);
             for (int i = 0; i < n; i++) {
@@ -1507,8 +1540,9 @@ int main(int argc, char **argv)
                 /* which cases also run: see the head comment */
                 if (c->result == R_LEGAL) {
                     int *first = &first_of[fi][c->mut];
-                    if (files[fi].kind == K_VEHICLE || !*first ||
-                        ++legal_seen % legal_runs_every == 0) {
+                    if (files[fi].kind == K_VEHICLE
+                            ? !*first || ++vehicle_seen % sample_every == 0
+                            : !*first || ++legal_seen % legal_runs_every == 0) {
                         *first = 1;
                         run_case(c, RUN_LEGAL);
                     }
@@ -1525,8 +1559,10 @@ int main(int argc, char **argv)
             bcase *c = &cases[b + i];
             if (verbose)
                 printf("%-8s %s\n",
-                       c->result == R_LEGAL ? "legal" : c->result == R_REJECTED ? "rejected"
-                                                                                 : "FAILED",
+                       c->result == R_LEGAL      ? "legal"
+                       : c->result == R_REJECTED ? "rejected"
+                       : c->result == R_SKIPPED  ? "skipped"
+                                                 : "FAILED",
                        c->what);
             if (!keep || c->special == SP_HUGE_SPARSE || c->special == SP_HUGE_TEXT)
                 unlink(c->path);
@@ -1536,7 +1572,7 @@ int main(int argc, char **argv)
 
     /* the summary */
     int per_kind[N_KINDS] = {0}, per_mut[N_MUTS] = {0}, rej_mut[N_MUTS] = {0};
-    int legal_mut[N_MUTS] = {0}, n_rej = 0, n_legal = 0;
+    int legal_mut[N_MUTS] = {0}, n_rej = 0, n_legal = 0, n_skipped = 0;
     for (int i = 0; i < n_cases; i++) {
         bcase *c = &cases[i];
         per_kind[files[c->file].kind]++;
@@ -1547,6 +1583,8 @@ int main(int argc, char **argv)
         } else if (c->result == R_LEGAL) {
             n_legal++;
             legal_mut[c->mut]++;
+        } else if (c->result == R_SKIPPED) {
+            n_skipped++;
         } else if (c->result == R_PENDING) {
             fail(c, NULL, NULL, "never judged (a bug in the suite)");
         }
@@ -1559,9 +1597,9 @@ int main(int argc, char **argv)
     if (n_failed > MAX_FAIL_SHOWN)
         printf("badinput: ... and %d more failures\n", n_failed - MAX_FAIL_SHOWN);
     printf("badinput: %d cases from %d files (vehicle %d, scenario %d, sweep %d): %d rejected "
-           "(exit 2), %d legal; %d runs (%d exit 3), %d failed, %.1f s\n",
+           "(exit 2), %d legal, %d sampled out; %d runs (%d exit 3), %d failed, %.1f s\n",
            n_cases, n_files, per_kind[K_VEHICLE], per_kind[K_SCENARIO], per_kind[K_SWEEP], n_rej,
-           n_legal, n_runs, n_exit3, n_failed, now_s() - t0);
+           n_legal, n_skipped, n_runs, n_exit3, n_failed, now_s() - t0);
     printf("badinput: time in vdtest: %.1f s validate (%d processes), %.1f s run, %.1f s "
            "sweep\n", secs_validate, n_validate_procs, secs_run, secs_sweep);
     if (keep)

@@ -202,7 +202,9 @@ TEST(io_fmt_double_matches_printf)
     /* a few million values: random bit patterns (every exponent, subnormals),
      * trace-like magnitudes, exact and near ties, powers of ten and their
      * neighbours. Equality after strtod is exact (==). */
-    long per = IO_SANITIZED ? 100000 : 600000;
+    /* fewer samples where each costs 10-50x (sanitizers, valgrind: make
+     * valgrind sets VDTEST_VALGRIND); the same classes of values either way */
+    long per = getenv("VDTEST_VALGRIND") ? 20000 : IO_SANITIZED ? 100000 : 600000;
     long count = 0;
     uint64_t s = 0x9e3779b97f4a7c15u;
     fmt_bad = 0;
