@@ -147,7 +147,7 @@ valgrind: $(BUILD)/vdtest $(BUILD)/vdtest-tests $(BUILD)/badinput
 	VDTEST=$(CURDIR)/tests/valgrind/vdtest-vg VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest \
 	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind VDTEST_VALGRIND=1 bats --jobs 2 tests/cli
 	VDTEST=$(CURDIR)/tests/valgrind/vdtest-vg VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest \
-	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind BADINPUT_TIMEOUT=120 BADINPUT_SAMPLE=16 \
+	    VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind BADINPUT_TIMEOUT=120 BADINPUT_SAMPLE=16 BADINPUT_VALIDATE_ONLY=1 \
 	    $(BUILD)/badinput $(CURDIR)
 	VDTEST_REAL=$(CURDIR)/$(BUILD)/vdtest VG_LOGDIR=$(CURDIR)/$(BUILD)/valgrind \
 	    tests/valgrind/vdtest-vg check -q $(filter-out scenarios/endurance-1h.yaml,$(wildcard scenarios/*.yaml))

@@ -59,6 +59,8 @@
  *   BADINPUT_SAMPLE      N: legal vehicle cases and sweep cases run only the
  *                        first per file and mutation and every Nth (make
  *                        valgrind: 16); all cases are still validated
+ *   BADINPUT_VALIDATE_ONLY  1: vehicle and scenario cases are validated, not
+ *                        run (make valgrind, where a process costs 0.5 s)
  *   TMPDIR               where the scratch directory goes (default /dev/shm
  *                        if writable: a run fsyncs its trace, which on a
  *                        disk costs more than the run; else /tmp)
@@ -1134,6 +1136,10 @@ static int rejected_runs_every = 128, legal_runs_every = 8;
  * there): legal vehicle cases and sweep cases run the first per file and
  * mutation and every Nth, not all; every case is still validated */
 static int sample_every = 1;
+/* BADINPUT_VALIDATE_ONLY=1 (make valgrind): vehicle and scenario cases are
+ * only validated, not run; the run path is the CLI and regression suites'
+ * (sweep cases still run, sampled: a sweep has no validate) */
+static int validate_only;
 static long vehicle_seen, sweep_seen;
 static const char *vehicle_base; /* the scenario vehicles run in */
 static int n_runs, n_exit3;
@@ -1454,6 +1460,8 @@ int main(int argc, char **argv)
     const char *t = getenv("BADINPUT_TIMEOUT");
     if (t && atof(t) > 0)
         timeout_s = atof(t);
+    t = getenv("BADINPUT_VALIDATE_ONLY");
+    validate_only = t && *t && strcmp(t, "0") != 0;
     t = getenv("BADINPUT_SAMPLE");
     if (t && atoi(t) > 0)
         sample_every = atoi(t);
@@ -1535,7 +1543,7 @@ int main(int argc, char **argv)
             }
         } else {
             validate_batch(idx, n);
-            for (int i = 0; i < n; i++) {
+            for (int i = 0; i < n && !validate_only; i++) {
                 bcase *c = &cases[b + i];
                 /* which cases also run: see the head comment */
                 if (c->result == R_LEGAL) {
