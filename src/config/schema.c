@@ -1668,6 +1668,13 @@ void cfg_bind_scenario(cfg_binder *b, cfg_node *root, vd_scenario *sc)
     if (root->kind != CFG_MAP)
         return;
     check_closed_road(b, root, sc);
+    /* a steady circle is a list of speeds held in turn: without one it has
+     * nothing to drive (and no duration) */
+    const cfg_entry *em = cfg_map_find(root, "maneuver");
+    if (b->man_type_ok && sc->maneuver.type == VD_MAN_STEADY_CIRCLE && em &&
+        em->val->kind == CFG_MAP && sc->maneuver.n_speeds < 1)
+        cfg_bind_error(b, em->key, "maneuver.speeds: a steady-circle maneuver needs the list "
+                                   "of speeds it holds, e.g. speeds: [40 km/h, 60 km/h]");
     /* maneuver is required: without it the maneuver map was never bound */
     const cfg_entry *ex = cfg_map_find(root, "external");
     if (ex && ex->val->kind == CFG_MAP && !(sc->external.end >= sc->external.start)) {

@@ -99,3 +99,14 @@ bad.yaml:8:1: duplicate key 'mass' (first at 2:1)"
     [ "${stderr_lines[1]}" = "deep.yaml:1:35: nesting deeper than 32 levels of mappings and lists" ]
     [ "${stderr_lines[2]}" = "huge.yaml:1:1: file too large (104857600 bytes or more; at most 1048576)" ]
 }
+
+@test "config: a steady circle without its speeds is refused at the maneuver (found by UBSan in the bad-input suite)" {
+    # before: accepted, and the maneuver indexed speeds[-1]
+    mkdir -p s v
+    cp car.yaml v/car.yaml
+    printf 'name: s\nvehicle: ../v/car.yaml\nmaneuver:\n  type: steady-circle\n  radius: 100 m\n' >s/s.yaml
+    run --separate-stderr "$VDTEST" run s/s.yaml -o o
+    [ "$status" -eq 2 ]
+    [ "$stderr" = "s/s.yaml:3:1: maneuver.speeds: a steady-circle maneuver needs the list of speeds it holds, e.g. speeds: [40 km/h, 60 km/h]" ]
+    [ ! -e o ]
+}
