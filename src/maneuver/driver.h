@@ -90,6 +90,10 @@ void vd_man_finish(const vd_scenario *sc, const vd_model *m, const vd_man_state 
                    vd_result *res);
 /* Sine with dwell, SIS run: the angle found (0 when 0.3 g was not reached). */
 double vd_man_sis_angle(const vd_man_state *ms);
+/* The CG's station (continuous over the laps of a closed course) and
+ * offset on the road, computed once per state and shared with the driver
+ * and the monitors. */
+void vd_man_track(const vd_model *m, vd_man_state *ms, double *s, double *r);
 
 /* The course of a closed-loop maneuver as CSV, written atomically:
  *   kind,x,y,s,r,hit

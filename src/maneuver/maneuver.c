@@ -115,6 +115,13 @@ static void where_on_course(const vd_model *m, vd_man_state *ms)
     ms->at_valid = 1;
 }
 
+void vd_man_track(const vd_model *m, vd_man_state *ms, double *s, double *r)
+{
+    where_on_course(m, ms);
+    *s = ms->at_s;
+    *r = ms->at_r;
+}
+
 /* Closed loop: the VEDYNA driver follows the course's set point; the
  * pedals follow the maneuver's throttle mode in the test section. */
 static void closed_loop_inputs(const vd_scenario *sc, const vd_model *m, vd_man_state *ms,

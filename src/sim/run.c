@@ -65,24 +65,14 @@ const vd_signal_info *vd_signal_get(int i)
     return i >= 0 && i < NSIG ? &signals[i] : NULL;
 }
 
-/* the CG's track coordinates between rows: the projection's segment hint
- * and the last station (continuous over the laps of a closed course) */
-typedef struct track_pos {
-    int hint;
-    int have;
-    double s;
-} track_pos;
-
-static void fill_row(const vd_model *m, const vd_vehicle_inputs *in, track_pos *tp, double *row)
+static void fill_row(const vd_model *m, const vd_vehicle_inputs *in, vd_man_state *ms,
+                     double *row)
 {
     const vd_vehicle_state *s = &m->s;
     const vd_vehicle_out *o = &m->out;
     double cg[3], st, off;
     vd_model_cg(m, cg);
-    vd_road_project(m->road, cg[0], cg[1], &tp->hint, &st, &off);
-    st = tp->have ? vd_road_unwrap(m->road, st, tp->s) : st;
-    tp->s = st;
-    tp->have = 1;
+    vd_man_track(m, ms, &st, &off);
     int k = 0;
     row[k++] = s->t;
     row[k++] = st;
@@ -195,12 +185,11 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
             goto cleanup;
     }
     double all[NSIG], row[NSIG];
-    track_pos tp = {0, 0, 0.0};
     vd_vehicle_inputs in;
     double c0 = cpu_now();
     vd_man_inputs(sc, m, ms, 0.0, dt, &in);
     if (tr) {
-        fill_row(m, &in, &tp, all);
+        fill_row(m, &in, ms, all);
         for (int i = 0; i < ncol; i++)
             row[i] = all[cols[i]];
         if ((st = vd_trace_row(tr, row, err)) != VD_OK)
@@ -221,7 +210,7 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
         }
         int done = vd_man_observe(sc, m, ms, &in, dt);
         if (tr && (k % decim == 0 || done)) {
-            fill_row(m, &in, &tp, all);
+            fill_row(m, &in, ms, all);
             for (int i = 0; i < ncol; i++)
                 row[i] = all[cols[i]];
             if ((st = vd_trace_row(tr, row, err)) != VD_OK)

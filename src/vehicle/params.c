@@ -301,17 +301,15 @@ vd_status vd_vehicle_check(const vd_vehicle_params *p, vd_error *err)
             FAIL("vehicle.tires.%s.fz_nom: the static wheel load %.4g N is %.3g x fz_nom; the "
                  "characteristic is extrapolated too far (keep it within 0.25-1.5 x fz_nom)",
                  ax, fz0, fz0 / t->fz_nom);
-    }
-    for (int a = 0; a < 2; a++) {
-        vd_status st = check_tire(&p->tire[a], a ? "rear" : "front", err);
+        vd_status st = check_tire(t, ax, err);
         if (st != VD_OK)
             return st;
         double track = a ? p->track_rear : p->track_front;
         if (!(p->suspension[a].roll_center_height < hs))
             FAIL("vehicle.suspension.%s.roll_center_height: %.4g m must be below the sprung CG "
-                 "(%.4g m)", a ? "rear" : "front", p->suspension[a].roll_center_height, hs);
-        if (!(track > 2.0 * p->tire[a].width))
-            FAIL("vehicle.track_%s: %.4g m is narrower than two tires", a ? "rear" : "front", track);
+                 "(%.4g m)", ax, p->suspension[a].roll_center_height, hs);
+        if (!(track > 2.0 * t->width))
+            FAIL("vehicle.track_%s: %.4g m is narrower than two tires", ax, track);
     }
     const vd_gearbox_params *gb = &p->powertrain.gearbox;
     for (int i = 1; i < gb->n_gears; i++)
