@@ -26,10 +26,15 @@ CFLAGS  ?=
 # LTO needs a linker plugin Debian does not install by default.
 LTO     ?= $(if $(shell $(CC) --version 2>/dev/null | grep -i clang),,-flto=auto)
 ALLCFLAGS = $(CSTD) $(OPT) $(WARN) $(FPFLAGS) $(SAN) $(LTO) -g $(CFLAGS)
-CPPFLAGS = -Iinclude -I$(BUILD)/gen -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
+# libxml2 (Debian's libxml2-dev) reads OpenDRIVE roads and OpenSCENARIO
+# parameter distributions: both are XML with schemas too large to parse by
+# hand, and libxml2 gives the line of every element for FILE:LINE:COL errors.
+XML_CFLAGS := $(shell pkg-config --cflags libxml-2.0 2>/dev/null || echo -I/usr/include/libxml2)
+XML_LIBS   := $(shell pkg-config --libs libxml-2.0 2>/dev/null || echo -lxml2)
+CPPFLAGS = -Iinclude -I$(BUILD)/gen -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(XML_CFLAGS)
 # dlopen and timer_create (the controller plug-ins, src/control/plugin.c)
 # are in glibc's libc since 2.34 (Debian 12: 2.36): no -ldl, no -lrt.
-LDLIBS   = -lyaml -lz -lm
+LDLIBS   = -lyaml -lz -lm $(XML_LIBS)
 GIT_HASH := $(shell git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)$(shell git diff --quiet HEAD 2>/dev/null || echo -dirty)
 
 SRC      := $(sort $(wildcard src/*.c src/*/*.c))
