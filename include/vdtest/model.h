@@ -80,6 +80,9 @@ typedef struct vd_vehicle_inputs {
      * engine (controller.h; written by the controller chain, control.h).
      * All zero: every wheel VD_CTL_DRIVER, no torque reduction. */
     vd_ctl_actuators ctl;
+    /* the simulator's surface under the wheels (the block at the end of
+     * this file); NULL: the road's */
+    const struct vd_wheel_env *env;
 } vd_vehicle_inputs;
 
 /* Per-step outputs (derived, for traces, monitors and tests). */
@@ -228,5 +231,21 @@ double vd_model_energy(const vd_model *m);
 
 /* Total-vehicle CG position, inertial [m]. */
 void vd_model_cg(const vd_model *m, double out[3]);
+
+/* ---- the simulator's surface under the wheels (issue 14, --udp-in) ---------
+ * A driving simulator that owns the road gives, per wheel, the height and
+ * the slopes of the surface under it and its friction (the thesis's packet,
+ * docs/udp.md); the contact stage then takes them instead of the road's. */
+typedef struct vd_wheel_env {
+    unsigned road;          /* bit i: wheel i on z, dzdx, dzdy instead of the road */
+    unsigned mu;            /* bit i: wheel i's friction is mu_v[i] instead */
+    double z[VD_NWHEEL];    /* surface height under the wheel centre, inertial Z [m] */
+    double dzdx[VD_NWHEEL]; /* its slope along inertial X [-] */
+    double dzdy[VD_NWHEEL]; /* along inertial Y [-] */
+    double mu_v[VD_NWHEEL]; /* friction [-] */
+} vd_wheel_env;
+
+/* Wheel i's surface (h, unit normal n, mu), replaced where env says so. */
+void vd_wheel_env_apply(const vd_wheel_env *env, int i, double *h, double n[3], double *mu);
 
 #endif

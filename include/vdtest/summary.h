@@ -67,6 +67,8 @@ typedef struct vd_summary {
      * NULL: not written (a sweep's point files: the sweep's results carry
      * the axes) */
     const vd_param_list *params;
+    /* real time and UDP (sim.h): "realtime", "udp_out", "udp_in"; NULL: none */
+    const vd_live *live;
 } vd_summary;
 
 /* The summary's keys into j's open object (a sweep's point file adds its

@@ -233,8 +233,8 @@ static int bench_scenario(bench *b, const char *scen)
     double rate = BENCH_RATE;
     if (rate * sc->simulation.dt > 1.0)
         rate = 1.0 / sc->simulation.dt;
-    vd_run_options with = {b->trace, VD_FMT_CSV_GZ, rate, sc->simulation.dt, NULL};
-    vd_run_options without = {NULL, VD_FMT_CSV_GZ, rate, sc->simulation.dt, NULL};
+    vd_run_options with = {b->trace, VD_FMT_CSV_GZ, rate, sc->simulation.dt, NULL, NULL};
+    vd_run_options without = {NULL, VD_FMT_CSV_GZ, rate, sc->simulation.dt, NULL, NULL};
     vd_status st;
     vd_error err;
     double warm;

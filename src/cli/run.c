@@ -35,6 +35,8 @@
 static const char usage_text[] =
     "usage: vdtest run [SCENARIO.yaml] [-o DIR] [--set PATH=VALUE]...\n"
     "                  [--format csv|csv.gz] [--rate HZ] [--dt S]\n"
+    "                  [--realtime [--speed F]] [--udp HOST:PORT] [--udp-rate HZ]\n"
+    "                  [--udp-in [HOST:]PORT [--udp-watchdog S]]\n"
     "\n"
     "Run one scenario with the vehicle it names. Without SCENARIO the embedded\n"
     "demo runs (scenarios/braking-100-0-abs.yaml as built into the binary).\n"
@@ -50,6 +52,17 @@ static const char usage_text[] =
     "                         > 0 and at most 1/dt (default: the scenario's)\n"
     "  --dt S                 integration step, e.g. 0.001 or \"0.5 ms\";\n"
     "                         0.1 ms to 2 ms (default: the scenario's)\n"
+    "  --realtime             pace the run to the wall clock (absolute deadlines on\n"
+    "                         CLOCK_MONOTONIC); overruns and jitter go into\n"
+    "                         summary.json; the results do not change\n"
+    "  --speed F              with --realtime: F times real time (default 1)\n"
+    "  --udp HOST:PORT        stream the VDM -> simulator packet (docs/udp.md)\n"
+    "  --udp-rate HZ          exchange rate of --udp and --udp-in (default 60 Hz)\n"
+    "  --udp-in [HOST:]PORT   take the simulator -> VDM packet (driver, forces,\n"
+    "                         road, friction, brakes; docs/udp.md); without\n"
+    "                         --realtime the run waits for one packet per exchange\n"
+    "  --udp-watchdog S       stop the run (exit 3, summary written) after S\n"
+    "                         without a fresh input packet (default 0.5 s)\n"
     "  -h, --help             show this help\n"
     "\n"
     "Exit codes: 0 pass, 1 verdict fail, 2 bad input or usage, or DIR cannot be\n"
@@ -58,13 +71,32 @@ static const char usage_text[] =
     "            full, file size limit: no trace is left, summary.json says\n"
     "            \"error\" if it can be written).\n";
 
-enum { O_OUTPUT, O_SET, O_FORMAT, O_RATE, O_DT, O_HELP };
+enum {
+    O_OUTPUT,
+    O_SET,
+    O_FORMAT,
+    O_RATE,
+    O_DT,
+    O_REALTIME,
+    O_SPEED,
+    O_UDP,
+    O_UDP_RATE,
+    O_UDP_IN,
+    O_UDP_WATCHDOG,
+    O_HELP
+};
 static const vd_opt opts[] = {
     [O_OUTPUT] = {"output", 'o', 1},
     [O_SET] = {"set", 0, 1},
     [O_FORMAT] = {"format", 0, 1},
     [O_RATE] = {"rate", 0, 1},
     [O_DT] = {"dt", 0, 1},
+    [O_REALTIME] = {"realtime", 0, 0},
+    [O_SPEED] = {"speed", 0, 1},
+    [O_UDP] = {"udp", 0, 1},
+    [O_UDP_RATE] = {"udp-rate", 0, 1},
+    [O_UDP_IN] = {"udp-in", 0, 1},
+    [O_UDP_WATCHDOG] = {"udp-watchdog", 0, 1},
     [O_HELP] = {"help", 'h', 0},
     {0, 0, 0},
 };
@@ -77,6 +109,9 @@ typedef struct run_args {
     const char *dt_text;
     vd_sets sets;
     double dt, rate; /* --dt, --rate; 0: the scenario's */
+    /* --realtime, --speed, --udp, --udp-rate, --udp-in, --udp-watchdog */
+    const char *speed_text, *udp_rate_text, *watchdog_text;
+    vd_live_options live;
 } run_args;
 
 /* Everything one run owns; large, so on the heap. */
@@ -93,6 +128,7 @@ typedef struct run_ctx {
     char course_path[2100];
     char sc_hash[65], veh_hash[65];
     vd_param_list params; /* the effective parameters, for the summary */
+    vd_live *live;        /* real time and UDP; NULL: none */
 } run_ctx;
 
 /* summary.json; verdict "pass", "fail" or "error" */
@@ -116,6 +152,7 @@ static vd_status write_summary(const run_ctx *c, const run_args *a, const char *
         .vehicle_path = c->sc.vehicle_path,
         .vehicle_sha256 = c->veh_hash,
         .params = &c->params,
+        .live = c->live,
     };
     return vd_summary_write(c->summary_path, &s, err);
 }
@@ -160,6 +197,32 @@ static int parse_quantity(const char *opt, const char *text, vd_dim dim, double 
     return 0;
 }
 
+/* the real-time and UDP options (checked together in parse_live) */
+static int live_opt(run_args *a, int k, const char *arg)
+{
+    switch (k) {
+    case O_REALTIME:
+        a->live.realtime = 1;
+        break;
+    case O_SPEED:
+        a->speed_text = arg;
+        break;
+    case O_UDP:
+        a->live.udp_to = arg;
+        break;
+    case O_UDP_RATE:
+        a->udp_rate_text = arg;
+        break;
+    case O_UDP_IN:
+        a->live.udp_in = arg;
+        break;
+    case O_UDP_WATCHDOG:
+        a->watchdog_text = arg;
+        break;
+    }
+    return 0;
+}
+
 static int run_opt(void *ctx, int k, const char *arg)
 {
     run_args *a = ctx;
@@ -188,6 +251,8 @@ static int run_opt(void *ctx, int k, const char *arg)
     case O_DT:
         a->dt_text = arg;
         break;
+    default:
+        return live_opt(a, k, arg);
     }
     return 0;
 }
@@ -213,6 +278,61 @@ static int parse_step_rate(run_args *a)
         if (!(a->rate > 0))
             return vd_usage_error("run", "--rate '%s': must be > 0", a->rate_text);
     }
+    return 0;
+}
+
+/* --speed, --udp-rate and --udp-watchdog as numbers, in range, and only
+ * with the option they qualify (nothing given is silently unused). */
+static int parse_live(run_args *a)
+{
+    vd_live_options *o = &a->live;
+    int rc;
+    if (a->speed_text && !o->realtime)
+        return vd_usage_error("run", "--speed needs --realtime");
+    if (a->udp_rate_text && !o->udp_to && !o->udp_in)
+        return vd_usage_error("run", "--udp-rate needs --udp or --udp-in");
+    if (a->watchdog_text && !o->udp_in)
+        return vd_usage_error("run", "--udp-watchdog needs --udp-in");
+    o->speed = 1.0;
+    o->rate = 60.0;
+    o->watchdog = 0.5;
+    if (a->speed_text) {
+        char *end;
+        o->speed = strtod(a->speed_text, &end);
+        if (*end || !(o->speed > 0 && o->speed <= 100))
+            return vd_usage_error("run", "--speed '%s': expected a number above 0, at most 100",
+                                  a->speed_text);
+    }
+    if (a->udp_rate_text &&
+        ((rc = parse_quantity("--udp-rate", a->udp_rate_text, VD_DIM_FREQ, &o->rate)) != 0 ||
+         !(o->rate > 0)))
+        return rc ? rc : vd_usage_error("run", "--udp-rate '%s': must be > 0", a->udp_rate_text);
+    if (a->watchdog_text && ((rc = parse_quantity("--udp-watchdog", a->watchdog_text,
+                                                  VD_DIM_TIME, &o->watchdog)) != 0 ||
+                             !(o->watchdog > 0 && o->watchdog <= 3600)))
+        return rc ? rc
+                  : vd_usage_error("run", "--udp-watchdog '%s': expected above 0 s, at most 1 h",
+                                   a->watchdog_text);
+    return 0;
+}
+
+/* The sockets, before anything is written: an address that does not
+ * resolve or a port that cannot be bound is exit 2 with no output. */
+static int open_live(run_ctx *c, const run_args *a)
+{
+    const vd_live_options *o = &a->live;
+    if (!o->realtime && !o->udp_to && !o->udp_in)
+        return 0;
+    if (o->rate > 1.0 / c->ro.dt * (1 + 1e-9))
+        return vd_usage_error("run", "--udp-rate %g Hz is above the step rate 1/dt = %g Hz",
+                              o->rate, 1.0 / c->ro.dt);
+    vd_error err;
+    vd_status st = vd_live_open(&c->live, o, &err);
+    if (st != VD_OK) {
+        fprintf(stderr, "vdtest run: %s\n", err.msg);
+        return vd_exit_code(st);
+    }
+    c->ro.live = c->live;
     return 0;
 }
 
@@ -418,8 +538,8 @@ int vd_cmd_run(int argc, char **argv)
     int help = 0, rc = parse_args(&a, argc, argv, &help);
     if (rc == 0 && help)
         fputs(usage_text, stdout);
-    else if (rc == 0)
-        rc = parse_step_rate(&a);
+    else if (rc == 0 && (rc = parse_step_rate(&a)) == 0)
+        rc = parse_live(&a);
     if (rc == 0 && !help) {
         c = calloc(1, sizeof *c);
         if (!c) {
@@ -427,13 +547,16 @@ int vd_cmd_run(int argc, char **argv)
             rc = VD_EXIT_INTERNAL;
         }
     }
-    if (c && (rc = load_inputs(c, &a)) == 0 && (rc = effective_options(c, &a)) == 0)
+    if (c && (rc = load_inputs(c, &a)) == 0 && (rc = effective_options(c, &a)) == 0 &&
+        (rc = open_live(c, &a)) == 0)
         rc = run_scenario(c, &a);
     vd_sets_free(&a.sets);
     if (c)
         vd_scenario_free(&c->sc); /* its tables (a failed load's too) */
     if (c)
         vd_param_list_free(&c->params);
+    if (c)
+        vd_live_free(c->live);
     free(c);
     return rc;
 }

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "live.h"
 #include "vdtest/control.h"
 #include "vdtest/io.h"
 #include "vdtest/maneuver.h"
@@ -207,14 +208,32 @@ static void chain_result(const vd_ctl_chain *c, double dt, vd_result *res)
 
 /* Step k (from t = (k - 1) dt): the maneuver's inputs, the controllers'
  * requests into in->ctl, the model's step. */
-static vd_status step_once(vd_model *m, vd_man_run *mr, vd_ctl_chain *chain, long long k,
-                           double dt, vd_vehicle_inputs *in, vd_error *err)
+static vd_status step_once(vd_model *m, vd_man_run *mr, vd_ctl_chain *chain, const vd_live *lv,
+                           long long k, double dt, vd_vehicle_inputs *in, vd_error *err)
 {
     vd_man_run_inputs(mr, (double)(k - 1) * dt, in);
+    if (lv) /* the simulator's driver and forces (docs/udp.md) */
+        vd_live_inputs(lv, m, in);
     vd_status st = vd_ctl_chain_step(chain, m, in, err);
+    if (lv)
+        vd_live_actuators(lv, in);
     if (st == VD_OK)
         st = vd_model_step(m, in, dt, err);
     m->s.t = (double)k * dt; /* no drift of the clock */
+    return st;
+}
+
+/* The live run's part of step k's end: the exchange when one is due, the
+ * odometer, the deadline. */
+static vd_status live_step(vd_live *lv, vd_model *m, const vd_vehicle_inputs *in, vd_man_run *mr,
+                           long long k, double *all, vd_error *err)
+{
+    vd_status st = VD_OK;
+    if (vd_live_due(lv, k)) {
+        fill_row(m, in, mr, all);
+        st = vd_live_exchange(lv, m, k, all, err);
+    }
+    vd_live_step_done(lv, m, k);
     return st;
 }
 
@@ -245,6 +264,7 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     vd_man_run *mr = NULL;
     vd_ctl_chain *chain = NULL;
     vd_trace *tr = NULL;
+    vd_live *lv = traced && opt ? opt->live : NULL; /* real time, UDP */
     vd_status st = VD_OK;
     if (!m) {
         st = vd_error_set(err, VD_ERR_INTERNAL, NULL, 0, 0, "out of memory");
@@ -288,9 +308,14 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
         if ((st = vd_trace_row(tr, row, err)) != VD_OK)
             goto cleanup;
     }
+    if (lv) {
+        fill_row(m, &in, mr, all);
+        if ((st = vd_live_begin(lv, m, nsteps, dt, all, err)) != VD_OK)
+            goto cleanup;
+    }
     long long k;
     for (k = 1; k <= nsteps; k++) {
-        st = step_once(m, mr, chain, k, dt, &in, err);
+        st = step_once(m, mr, chain, lv, k, dt, &in, err);
         if (st != VD_OK) {
             res->fail_time_s = m->s.t;
             snprintf(res->fail_state, sizeof res->fail_state, "%s", err ? err->msg : "");
@@ -312,6 +337,11 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
                 row[i] = all[cols[i]];
             if ((st = vd_trace_row(tr, row, err)) != VD_OK)
                 goto cleanup;
+        }
+        if (lv && (st = live_step(lv, m, &in, mr, k, all, err)) != VD_OK) {
+            res->steps = k; /* the watchdog stopped it */
+            res->sim_time_s = m->s.t;
+            goto cleanup;
         }
         if (done) {
             k++;
@@ -335,6 +365,8 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     if (course_path)
         st = vd_man_run_write_course(mr, course_path, err);
 cleanup:
+    if (lv)
+        vd_live_end(lv);
     if (tr)
         vd_trace_abort(tr);
     vd_ctl_chain_free(chain);

@@ -153,6 +153,7 @@ static void emit_provenance(vd_json *j, const vd_summary *s)
         vd_json_string(j, "state", r->fail_state);
         vd_json_end_object(j);
     }
+    vd_live_summary(j, s->live);
 }
 
 /* ---- the effective parameters ------------------------------------------------ */

@@ -113,6 +113,8 @@ VD_OUT_OF_LINE void vd_contact_stage(const vd_vehicle_params *p, const vd_model_
             vb[k] = V[k] + wr[k] + w->zeta_dot * c->e[i][k];
         double hgt;
         vd_road_query(road, pw[0], pw[1], &road_hint[i], &hgt, nw, &c->mu[i], NULL, NULL);
+        if (c->env)
+            vd_wheel_env_apply(c->env, i, &hgt, nw, &c->mu[i]);
         if (nw[0] == 0.0 && nw[1] == 0.0) {
             n[0] = R[2][0]; /* level road: the normal in body axes is R^T e_z */
             n[1] = R[2][1];
@@ -169,4 +171,20 @@ VD_OUT_OF_LINE void vd_contact_stage(const vd_vehicle_params *p, const vd_model_
         for (int i = 0; i < VD_NWHEEL; i++)
             if (g->kc[vd_axle_of(i)])
                 out->w[i].camber = c->camber[i] = asin(c->camber[i]);
+}
+
+/* ---- the simulator's surface (model.h's last block) ------------------------- */
+void vd_wheel_env_apply(const vd_wheel_env *env, int i, double *h, double n[3], double *mu)
+{
+    if (env->road & (1u << i)) {
+        /* z = h(X, Y) with gradient (dzdx, dzdy): normal (-dzdx, -dzdy, 1) / |.| */
+        double gx = env->dzdx[i], gy = env->dzdy[i];
+        double inv = 1.0 / sqrt(1.0 + gx * gx + gy * gy);
+        *h = env->z[i];
+        n[0] = -gx * inv;
+        n[1] = -gy * inv;
+        n[2] = inv;
+    }
+    if (env->mu & (1u << i))
+        *mu = env->mu_v[i];
 }

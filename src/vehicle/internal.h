@@ -126,8 +126,9 @@ typedef struct vd_step_ctx {
     double t0;   /* time at the step's start [s] */
     int damping; /* dampers and tire radial damping on (vd_model_switches) */
     int no_tire_forces;
-    double R[3][3]; /* body -> inertial at the step's start */
-    double trig[4]; /* sin/cos of roll, pitch */
+    double R[3][3];          /* body -> inertial at the step's start */
+    double trig[4];          /* sin/cos of roll, pitch */
+    const vd_wheel_env *env; /* the simulator's surface (model.h); NULL: the road's */
     /* steering, then the K&C's toe and compliance steer */
     double steer[VD_NWHEEL];  /* tangent of the road-wheel angle [-] */
     double incl[VD_NWHEEL];   /* K&C: wheel inclination against the body, + top left [rad] */

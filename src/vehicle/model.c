@@ -240,6 +240,7 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
     c.t0 = s->t;
     c.damping = !m->sw.no_damping;
     c.no_tire_forces = m->sw.no_tire_forces;
+    c.env = in->env;
     vd_model_rotation(m, c.R, c.trig);
 
     vd_steering_stage(p, g, s, in, &c, out);

@@ -89,7 +89,7 @@ static int ca_run(vd_scenario *sc, const vd_vehicle_params *veh, vd_result *res,
     sc->simulation.n_signals = vd_signal_count();
     for (int i = 0; i < sc->simulation.n_signals; i++)
         sc->simulation.signals[i] = i;
-    vd_run_options opt = {tr ? path : NULL, VD_FMT_CSV, 1000.0, 0.0, NULL};
+    vd_run_options opt = {tr ? path : NULL, VD_FMT_CSV, 1000.0, 0.0, NULL, NULL};
     vd_error err;
     memset(&err, 0, sizeof err);
     if (vd_run(sc, veh, &opt, res, &err) != VD_OK) {
