@@ -63,8 +63,7 @@ static vd_status open_sockets(vd_live *l, vd_error *err)
     if (l->o.udp_to && (l->out_fd = vd_udp_connect(l->o.udp_to, why, sizeof why)) < 0)
         return vd_error_set(err, VD_ERR_USAGE, NULL, 0, 0, "--udp '%s': %s", l->o.udp_to, why);
     if (l->o.udp_in && (l->in_fd = vd_udp_bind(l->o.udp_in, why, sizeof why)) < 0)
-        return vd_error_set(err, VD_ERR_USAGE, NULL, 0, 0, "--udp-in '%s': %s", l->o.udp_in,
-                            why);
+        return vd_error_set(err, VD_ERR_USAGE, NULL, 0, 0, "--udp-in '%s': %s", l->o.udp_in, why);
     return VD_OK;
 }
 
@@ -110,8 +109,8 @@ static long long step_of(const vd_live *l, long long j)
     return (long long)ceil((double)j / (l->o.rate * l->dt) - 1e-9);
 }
 
-vd_status vd_live_begin(vd_live *l, vd_model *m, long long nsteps, double dt,
-                        const double *row, vd_error *err)
+vd_status vd_live_begin(vd_live *l, vd_model *m, long long nsteps, double dt, const double *row,
+                        vd_error *err)
 {
     l->dt = dt;
     l->nsteps = nsteps;
@@ -280,8 +279,7 @@ int vd_live_due(const vd_live *l, long long k)
     return step_of(l, l->next_j) == k;
 }
 
-vd_status vd_live_exchange(vd_live *l, vd_model *m, long long k, const double *row,
-                           vd_error *err)
+vd_status vd_live_exchange(vd_live *l, vd_model *m, long long k, const double *row, vd_error *err)
 {
     (void)k;
     l->next_j++;

@@ -20,12 +20,12 @@
 
 /* the groups of an input packet's flags: which inputs it overrides */
 enum {
-    VD_IN_DRIVER = 1u,  /* steering-wheel angle, throttle, brake pedal, gear, clutch */
-    VD_IN_FORCE = 2u,   /* external force and moment at the CG (added) */
-    VD_IN_ROAD = 4u,    /* per-wheel surface height and slopes */
-    VD_IN_MU = 8u,      /* per-wheel friction */
-    VD_IN_BRAKE = 16u,  /* per-wheel brake pressure */
-    VD_IN_VXMAX = 32u,  /* speed limit */
+    VD_IN_DRIVER = 1u, /* steering-wheel angle, throttle, brake pedal, gear, clutch */
+    VD_IN_FORCE = 2u,  /* external force and moment at the CG (added) */
+    VD_IN_ROAD = 4u,   /* per-wheel surface height and slopes */
+    VD_IN_MU = 8u,     /* per-wheel friction */
+    VD_IN_BRAKE = 16u, /* per-wheel brake pressure */
+    VD_IN_VXMAX = 32u, /* speed limit */
     VD_IN_ALL = 63u
 };
 
@@ -86,8 +86,8 @@ int vd_udp_bind(const char *spec, char *why, size_t n);
 /* ---- the run loop's hooks (live.c) ------------------------------------------ */
 /* Before the loop (after the equilibrium): the model's snapshot for resets,
  * the jitter buffer, the clock; then exchange 0 at t = 0. */
-vd_status vd_live_begin(vd_live *l, vd_model *m, long long nsteps, double dt,
-                        const double *row, vd_error *err);
+vd_status vd_live_begin(vd_live *l, vd_model *m, long long nsteps, double dt, const double *row,
+                        vd_error *err);
 /* Step k's inputs: the driver and force groups over the maneuver's (before
  * the controllers), the brake and surface groups (after them). */
 void vd_live_inputs(const vd_live *l, const vd_model *m, vd_vehicle_inputs *in);

@@ -223,6 +223,36 @@ static vd_status step_once(vd_model *m, vd_man_run *mr, vd_ctl_chain *chain, con
     return st;
 }
 
+/* The trace's columns: the scenario's list, else the default set. */
+static int trace_columns(const vd_scenario *sc, int *cols)
+{
+    int ncol = 0;
+    if (sc->simulation.n_signals > 0) {
+        for (int i = 0; i < sc->simulation.n_signals && ncol < NSIG; i++)
+            cols[ncol++] = sc->simulation.signals[i];
+    } else {
+        for (int i = 0; i < NSIG; i++)
+            if (signals[i].in_default)
+                cols[ncol++] = i;
+    }
+    return ncol;
+}
+
+/* The start's row (t = 0) into the trace and, live, exchange 0. */
+static vd_status first_row(vd_trace *tr, vd_live *lv, vd_model *m, const vd_vehicle_inputs *in,
+                           vd_man_run *mr, const int *cols, int ncol, long long nsteps,
+                           double dt, vd_error *err)
+{
+    double all[NSIG], row[NSIG];
+    fill_row(m, in, mr, all);
+    for (int i = 0; i < ncol; i++)
+        row[i] = all[cols[i]];
+    vd_status st = tr ? vd_trace_row(tr, row, err) : VD_OK;
+    if (st == VD_OK && lv)
+        st = vd_live_begin(lv, m, nsteps, dt, all, err);
+    return st;
+}
+
 /* The live run's part of step k's end: the exchange when one is due, the
  * odometer, the deadline. */
 static vd_status live_step(vd_live *lv, vd_model *m, const vd_vehicle_inputs *in, vd_man_run *mr,
@@ -283,16 +313,7 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     }
     if ((st = make_chain(&chain, sc, veh, m, dt, err)) != VD_OK)
         goto cleanup;
-    /* the trace's columns: the scenario's list, else the default set */
-    int cols[NSIG], ncol = 0;
-    if (sc->simulation.n_signals > 0) {
-        for (int i = 0; i < sc->simulation.n_signals && ncol < NSIG; i++)
-            cols[ncol++] = sc->simulation.signals[i];
-    } else {
-        for (int i = 0; i < NSIG; i++)
-            if (signals[i].in_default)
-                cols[ncol++] = i;
-    }
+    int cols[NSIG], ncol = trace_columns(sc, cols);
     if (trace_path && (st = open_trace(&tr, trace_path, fmt, cols, ncol, err)) != VD_OK)
         goto cleanup;
     double all[NSIG], row[NSIG];
@@ -301,18 +322,8 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     vd_man_run_inputs(mr, 0.0, &in);
     vd_model_equilibrium(m, &in); /* the start under the first step's inputs */
     vd_man_run_moved(mr);
-    if (tr) {
-        fill_row(m, &in, mr, all);
-        for (int i = 0; i < ncol; i++)
-            row[i] = all[cols[i]];
-        if ((st = vd_trace_row(tr, row, err)) != VD_OK)
-            goto cleanup;
-    }
-    if (lv) {
-        fill_row(m, &in, mr, all);
-        if ((st = vd_live_begin(lv, m, nsteps, dt, all, err)) != VD_OK)
-            goto cleanup;
-    }
+    if ((tr || lv) && (st = first_row(tr, lv, m, &in, mr, cols, ncol, nsteps, dt, err)) != VD_OK)
+        goto cleanup;
     long long k;
     for (k = 1; k <= nsteps; k++) {
         st = step_once(m, mr, chain, lv, k, dt, &in, err);

@@ -50,9 +50,8 @@ const vd_pkt_field vd_pkt_out_fields[VD_PKT_OUT_FIELDS] = {
     W4("p_brake", "Pa", "wheel brake pressure"),
 };
 
-const char *const vd_pkt_reject_names[VD_REJ_KINDS] = {"size",       "magic",
-                                                       "version",    "flags",
-                                                       "not_finite", "range"};
+const char *const vd_pkt_reject_names[VD_REJ_KINDS] = {"size",  "magic",      "version",
+                                                       "flags", "not_finite", "range"};
 
 void vd_put_u16(unsigned char *b, unsigned v)
 {
