@@ -4,7 +4,8 @@
     vdtest_udp.py receive PORT [--host H] [--count N] [--idle S]
         print the VDM -> simulator stream as CSV (one line a packet) on stdout
     vdtest_udp.py drive PORT --to HOST:PORT [--steer RAD] [--throttle X]
-                  [--brake X] [--mu X] [--stop-after N] [--bad-every N]
+                  [--brake X] [--mu X] [--groups LIST] [--reset-at N]
+                  [--stop-after N] [--bad-every N]
         for every VDM packet received on PORT, send one simulator -> VDM
         packet to HOST:PORT (the run's --udp-in): a driver that holds the
         steering wheel, pedals (and friction) it is given
@@ -63,18 +64,25 @@ def receive(a):
     print("received %d packets, %d malformed" % (n, bad), file=sys.stderr)
 
 
+GROUPS = {"driver": DRIVER, "force": FORCE, "road": ROAD, "mu": MU, "brake": BRAKE,
+          "vxmax": VXMAX}
+
+
 def input_packet(seq, a, bad):
     nums = [0.0] * 32
     nums[6] = a.steer  # steering-wheel angle [rad]
     nums[7] = 1.0  # gear: drive (the automatic chooses)
     nums[9] = a.throttle
     nums[10] = a.brake
-    flags = DRIVER
+    nums[23:27] = [a.mu if a.mu is not None else 1.0] * 4
+    flags = 0
+    for g in a.groups.split(","):
+        flags |= GROUPS[g]
     if a.mu is not None:
-        nums[23:27] = [a.mu] * 4
         flags |= MU
+    reset = 1 if a.reset_at and seq >= a.reset_at else 0
     magic = b"XXXX" if bad else b"VDMI"
-    return IN.pack(magic, 1, IN.size, seq, flags, seq + 1, 0, *nums)
+    return IN.pack(magic, 1, IN.size, seq, flags, seq + 1, reset, *nums)
 
 
 def drive(a):
@@ -116,6 +124,9 @@ def main():
     d.add_argument("--throttle", type=float, default=0.0)
     d.add_argument("--brake", type=float, default=0.0)
     d.add_argument("--mu", type=float, default=None)
+    d.add_argument("--groups", default="driver", help="what the packets override: "
+                   + ",".join(GROUPS) + " (comma-separated; default driver)")
+    d.add_argument("--reset-at", type=int, default=0, help="raise reset from packet N on")
     d.add_argument("--stop-after", type=int, default=0, help="fall silent after N packets")
     d.add_argument("--bad-every", type=int, default=0, help="also send a bad magic every N")
     a = ap.parse_args()

@@ -56,36 +56,18 @@ start_udp() {
     # instants t_j = j / 60 for j = 0 .. 360 over the 6 s run
     [ "$(json u/summary.json 'j["udp_out"]["packets_sent"]')" = 361 ]
     grep -q "received 361 packets, 0 malformed" udp.err
-    python3 - udp.out u/trace.csv <<'PY'
-import csv, sys
-pk = list(csv.DictReader(open(sys.argv[1])))
-tr = {r["timer"]: r for r in csv.DictReader(open(sys.argv[2]))}
-assert [int(p["seq"]) for p in pk] == list(range(361))
-# the first step at or after j / 60 (dt = 1 ms)
-import math
-for j, p in enumerate(pk):
-    k = math.ceil(j / 0.06 - 1e-9)
-    assert abs(float(p["time"]) - k * 1e-3) < 1e-12, (j, p["time"])
-names = {"heading": "yaw"}
-checked = 0
-for p in pk:
-    row = tr["%.4f" % float(p["time"])] if "%.4f" % float(p["time"]) in tr else tr[("%.4f" % float(p["time"])).rstrip("0").rstrip(".")]
-    for f in p:
-        col = names.get(f, f)
-        if col in ("seq", "time", "watchdog", "yaw") or col not in row:
-            continue
-        text = row[col]
-        dec = len(text.split(".")[1]) if "." in text else 0
-        # the trace rounds to its resolution: half a unit of its last digit
-        tol = 0.5 * 10 ** -dec * (1 + 1e-9) + 1e-12
-        assert abs(float(p[f]) - float(text)) <= tol, (p["time"], f, p[f], text)
-        checked += 1
-assert checked > 361 * 20, checked
-odo = [float(p["odometer"]) for p in pk]
-assert odo[0] == 0 and all(b >= a for a, b in zip(odo, odo[1:]))
-# 6 s at about 22 m/s: the distance the speed integrates to
-assert 125 < odo[-1] < 135, odo[-1]
-assert all(float(p["road_id"]) == 0 for p in pk)
+    run python3 "$SRC/tests/tools/udp-compare.py" udp.out u/trace.csv 60 0.001 361
+    echo "$output"
+    [ "$status" -eq 0 ]
+    # the odometer: at least the chord from start to end, at most the 6 s at
+    # the entry speed 80 km/h (the step steer only slows the car); road id 0
+    python3 - udp.out <<'PY'
+import csv, math, sys
+p = list(csv.DictReader(open(sys.argv[1])))
+chord = math.hypot(float(p[-1]["X"]) - float(p[0]["X"]), float(p[-1]["Y"]) - float(p[0]["Y"]))
+odo = float(p[-1]["odometer"])
+assert chord <= odo <= 80 / 3.6 * 6.0, (chord, odo)
+assert all(float(r["road_id"]) == 0 for r in p)
 PY
 }
 
@@ -150,6 +132,48 @@ PY
     grep -q "watchdog" run.err
     # stopped well before the 6 s the scenario lasts
     [ "$(json kill/summary.json 'j["sim_time_s"] < 5.5 and j["udp_in"]["accepted"] > 10')" = True ]
+}
+
+@test "--udp-in: the packet's friction on every wheel brakes the car as the same road friction does" {
+    LOCKED="$SRC/scenarios/braking-100-0-locked.yaml"
+    run "$VDTEST" run "$LOCKED" -o road --format csv --set road.mu=0.3
+    run "$VDTEST" run "$LOCKED" -o dry --format csv
+    start_udp drive "$P1" --to "127.0.0.1:$P2" --groups mu --mu 0.3
+    run "$VDTEST" run "$LOCKED" -o pkt --format csv --udp "127.0.0.1:$P1" --udp-in "$P2"
+    wait "$BG" || true
+    BG=
+    [ "$(json pkt/summary.json 'j["udp_in"]["accepted"]')" = 601 ]
+    # The start's equilibrium is the scenario's road's (mu 1: the packets
+    # come at the exchanges after it), so the runs differ by the tread
+    # deflections of that start, a transient gone long before the brake at
+    # 1 s: the locked-wheel end speed agrees to 1e-4 (measured 2.5e-5),
+    # while on the dry road the car ends at a quite other speed.
+    python3 - road/summary.json pkt/summary.json dry/summary.json <<'PY'
+import json, sys
+r, p, d = (json.load(open(f))["kpis"]["final_speed_kmh"] for f in sys.argv[1:])
+assert abs(p - r) <= 1e-4 * r, (p, r)
+assert abs(d - r) > 5, (d, r)
+PY
+}
+
+@test "--udp-in: reset puts the car back at its start, once per rising edge; the clock goes on" {
+    start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.05 --throttle 0.3 --reset-at 120
+    run "$VDTEST" run "$STEP" -o rs --format csv --rate 1000 --udp "127.0.0.1:$P1" --udp-in "$P2"
+    [ "$status" -eq 0 ]
+    wait "$BG" || true
+    BG=
+    [ "$(json rs/summary.json 'j["udp_in"]["resets"]')" = 1 ]
+    # exchange 120 is at step ceil(120 / 0.06) = 2000: the next row starts
+    # again from X = 0 at the entry speed, with the time going on
+    python3 - rs/trace.csv <<'PY'
+import csv, sys
+rows = {r["timer"]: r for r in csv.DictReader(open(sys.argv[1]))}
+before, after, start = rows["2"], rows["2.001"], rows["0"]
+assert float(before["X"]) > 40, before["X"]
+# one step of 1 ms at 22.2 m/s from the start's X
+assert abs(float(after["X"]) - float(start["X"]) - 0.0222) < 0.002, after["X"]
+assert abs(float(after["vx"]) - float(start["vx"])) < 0.05, (after["vx"], start["vx"])
+PY
 }
 
 @test "bad options are exit 2 before anything is written" {
