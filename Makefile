@@ -259,6 +259,11 @@ bench: $(BUILD)/vdtest
 	    scenarios/iso3888-1-dlc-80.yaml scenarios/braking-100-0-abs.yaml
 	sh tests/bench/memory.sh $(BUILD)/vdtest
 
+# the 60 s real-time validation run (tests/bench/realtime.sh; docs/udp.md)
+.PHONY: bench-realtime
+bench-realtime: $(BUILD)/vdtest
+	sh tests/bench/realtime.sh $(BUILD)/vdtest
+
 demo: $(BUILD)/vdtest
 	$(BUILD)/vdtest run
 
@@ -344,6 +349,8 @@ INST_FILES   = $(INSTALL_BIN):bin:755 docs/vdtest.1:share/man/man1:644 \
 	$(patsubst %,%:share/vdtest/scenarios/sweeps:644,$(wildcard scenarios/sweeps/*.yaml)) \
 	include/vdtest/controller.h:include/vdtest:644 \
 	$(patsubst %,%:share/vdtest/examples/controllers/yaw-limiter:644,$(EXAMPLE_FILES)) \
+	examples/udp/vdtest_udp.py:share/vdtest/examples/udp:755 \
+	examples/udp/README.md:share/vdtest/examples/udp:644 \
 	README.md:share/doc/vdtest:644 \
 	$(patsubst %,%:share/doc/vdtest/docs:644,$(wildcard docs/*.md)) \
 	$(patsubst %,%:share/doc/vdtest/docs/img:644,$(wildcard docs/img/*.png))

@@ -5,9 +5,11 @@
 #include <errno.h>
 #include <math.h>
 #include <poll.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
@@ -40,7 +42,13 @@ struct vd_live {
     double wall, jit_med, jit_p99, jit_worst;
     int gear_note, clutch_note, begun;
     char stopped[256];
+    /* --realtime: the scheduling the loop got, and the one to go back to */
+    char sched[160];
+    int old_policy, raised;
+    struct sched_param old_param;
 };
+
+static void restore_priority(vd_live *l);
 
 static double since(const struct timespec *t0)
 {
@@ -94,6 +102,7 @@ void vd_live_free(vd_live *l)
 {
     if (!l)
         return;
+    restore_priority(l);
     if (l->out_fd >= 0)
         close(l->out_fd);
     if (l->in_fd >= 0)
@@ -109,6 +118,36 @@ static long long step_of(const vd_live *l, long long j)
     return (long long)ceil((double)j / (l->o.rate * l->dt) - 1e-9);
 }
 
+/* The paced loop at a real-time priority when the system grants it
+ * (SCHED_FIFO: a loaded machine's other processes no longer delay the
+ * wake-ups; the loop sleeps most of each step, so it does not starve them),
+ * its memory locked; else the normal scheduling, said in the summary. */
+static void raise_priority(vd_live *l)
+{
+    l->old_policy = sched_getscheduler(0);
+    sched_getparam(0, &l->old_param);
+    struct sched_param sp;
+    memset(&sp, 0, sizeof sp);
+    sp.sched_priority = sched_get_priority_min(SCHED_FIFO) + 9;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
+        l->raised = 1;
+        int locked = mlockall(MCL_CURRENT) == 0;
+        snprintf(l->sched, sizeof l->sched, "SCHED_FIFO priority %d%s", sp.sched_priority,
+                 locked ? ", memory locked" : "");
+    } else {
+        snprintf(l->sched, sizeof l->sched, "normal (SCHED_FIFO refused: %s)", strerror(errno));
+    }
+}
+
+static void restore_priority(vd_live *l)
+{
+    if (!l->raised)
+        return;
+    munlockall();
+    sched_setscheduler(0, l->old_policy, &l->old_param);
+    l->raised = 0;
+}
+
 vd_status vd_live_begin(vd_live *l, vd_model *m, long long nsteps, double dt, const double *row,
                         vd_error *err)
 {
@@ -121,6 +160,8 @@ vd_status vd_live_begin(vd_live *l, vd_model *m, long long nsteps, double dt, co
         if (!(l->late = malloc((size_t)l->cap_late * sizeof *l->late)))
             return vd_error_set(err, VD_ERR_INTERNAL, NULL, 0, 0, "out of memory");
     }
+    if (l->o.realtime)
+        raise_priority(l);
     l->begun = 1;
     clock_gettime(CLOCK_MONOTONIC, &l->t0);
     l->next_j = 0;
@@ -325,7 +366,9 @@ void vd_live_end(vd_live *l)
 {
     if (!l->begun)
         return;
-    l->wall = since(&l->t0);
+    l->wall = since(&l->t0); /* right after the last step: the loop's time */
+    l->begun = 0;
+    restore_priority(l);
     if (l->nlate > 0) {
         qsort(l->late, (size_t)l->nlate, sizeof *l->late, cmp_double);
         l->jit_med = l->late[(l->nlate - 1) / 2];
@@ -375,6 +418,7 @@ void vd_live_summary(vd_json *j, const vd_live *l)
     if (l->o.realtime) {
         vd_json_begin_object(j, "realtime");
         vd_json_number(j, "speed", l->o.speed);
+        vd_json_string(j, "scheduling", l->sched);
         vd_json_number(j, "wall_time_s", l->wall);
         vd_json_int(j, "steps_paced", l->nlate);
         vd_json_int(j, "overruns", l->overruns);

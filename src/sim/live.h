@@ -99,7 +99,8 @@ vd_status vd_live_exchange(vd_live *l, vd_model *m, long long k, const double *r
                            vd_error *err);
 /* After step k: the odometer, then (--realtime) wait for step k's deadline. */
 void vd_live_step_done(vd_live *l, const vd_model *m, long long k);
-/* After the loop: the statistics. */
+/* After the loop (and again at the run's clean-up: once is enough): the
+ * statistics, the normal scheduling back. */
 void vd_live_end(vd_live *l);
 
 #endif

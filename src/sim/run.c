@@ -361,6 +361,8 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     }
     res->steps = k - 1;
     res->sim_time_s = m->s.t;
+    if (lv) /* the pacing ends with the loop: its figures, the priority back */
+        vd_live_end(lv);
     chain_result(chain, dt, res);
     vd_man_run_finish(mr, res);
     /* CPU time of the loop: model, driver, monitors and the trace rows

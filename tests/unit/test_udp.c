@@ -5,6 +5,8 @@
  * 0x3FF0000000000000, -2.5 is 0xC004000000000000) and the documented
  * offsets, not produced by the encoder under test. */
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "../test.h"
@@ -162,4 +164,31 @@ TEST(udp_wheel_env)
     CHECK_NEAR(n[1] * 1 + n[2] * -0.2, 0.0, 1e-15); /* along Y */
     vd_wheel_env_apply(&e, 3, &h, n, &mu);
     CHECK(mu == 0.35);
+}
+
+/* docs/udp.md lists every VDM -> simulator field at its offset, in the
+ * encoder's order: "| 24 + 8 i | 8 | f64 | `name` | unit |". */
+TEST(udp_docs_match_fields)
+{
+    char path[4096];
+    const char *src = getenv("VDTEST_SRCDIR");
+    snprintf(path, sizeof path, "%s/docs/udp.md", src ? src : ".");
+    FILE *f = fopen(path, "r");
+    CHECK_MSG(f != NULL, "%s", path);
+    if (!f)
+        return;
+    static char doc[65536];
+    size_t n = fread(doc, 1, sizeof doc - 1, f);
+    doc[n] = '\0';
+    fclose(f);
+    const char *at = doc;
+    for (int i = 0; i < VD_PKT_OUT_FIELDS; i++) {
+        char row[160];
+        snprintf(row, sizeof row, "| %d | 8 | f64 | `%s` | %s |", VD_PKT_HEADER + 8 * i,
+                 vd_pkt_out_fields[i].name, vd_pkt_out_fields[i].unit);
+        const char *hit = strstr(at, row);
+        CHECK_MSG(hit != NULL, "docs/udp.md has no row '%s' after the previous field", row);
+        if (hit)
+            at = hit;
+    }
 }
