@@ -104,6 +104,9 @@ def drive(a):
             s.sendto(input_packet(seq, a, True), (host, int(port)))  # counted, dropped
         s.sendto(input_packet(seq, a, False), (host, int(port)))
         seq += 1
+        if a.tick:
+            with open(a.tick, "w") as t:
+                t.write("%d\n" % seq)
     print("sent %d packets" % seq, file=sys.stderr)
 
 
@@ -128,6 +131,7 @@ def main():
                    + ",".join(GROUPS) + " (comma-separated; default driver)")
     d.add_argument("--reset-at", type=int, default=0, help="raise reset from packet N on")
     d.add_argument("--stop-after", type=int, default=0, help="fall silent after N packets")
+    d.add_argument("--tick", help="write the number of packets sent into this file")
     d.add_argument("--bad-every", type=int, default=0, help="also send a bad magic every N")
     a = ap.parse_args()
     receive(a) if a.cmd == "receive" else drive(a)

@@ -20,14 +20,25 @@ teardown() {
     [ -z "${BG:-}" ] || kill "$BG" 2>/dev/null || true
 }
 
+# the driver has answered every packet of the run that just ended
+stop_udp() {
+    kill "$BG" 2>/dev/null || true
+    wait "$BG" 2>/dev/null || true
+    BG=
+}
+
 json() {
     python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"
 }
 
-# start the example end in the background, once it listens
+# start the example end in the background, once it listens (a driver
+# waits up to a minute for the run's first packet: a run under valgrind
+# starts slowly)
 start_udp() {
     rm -f ready
-    python3 "$UDP" "$@" --ready ready >udp.out 2>udp.err &
+    local idle=()
+    [ "$1" = drive ] && idle=(--idle 60)
+    python3 "$UDP" "$@" "${idle[@]}" --ready ready >udp.out 2>udp.err &
     BG=$!
     for _ in $(seq 200); do [ -e ready ] && return 0; sleep 0.05; done
     return 1
@@ -48,7 +59,7 @@ start_udp() {
 }
 
 @test "--udp: the receiver gets one packet per 60 Hz instant, sequence numbered, equal to the trace at its time" {
-    start_udp receive "$P1" --idle 3
+    start_udp receive "$P1" --idle 60 --count 361
     run "$VDTEST" run "$STEP" -o u --format csv --rate 1000 --udp "127.0.0.1:$P1" --udp-rate 60Hz
     [ "$status" -eq 0 ]
     wait "$BG"
@@ -74,10 +85,9 @@ PY
 @test "--udp-in: the example driver steers the run, one packet per exchange: two runs are identical" {
     for k in 1 2; do
         start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.3 --throttle 0.2
-        run "$VDTEST" run "$STEP" -o d$k --format csv --udp "127.0.0.1:$P1" --udp-in "$P2"
+        run "$VDTEST" run "$STEP" -o d$k --format csv --udp "127.0.0.1:$P1" --udp-in "$P2" --udp-watchdog 10s
         [ "$status" -eq 0 ]
-        wait "$BG" || true
-        BG=
+        stop_udp
     done
     cmp d1/trace.csv d2/trace.csv
     [ "$(json d1/summary.json 'j["udp_in"]["accepted"]')" = 361 ]
@@ -94,14 +104,13 @@ PY
 
 @test "--udp-in: malformed packets are counted and dropped, never applied" {
     start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.3 --throttle 0.2
-    run "$VDTEST" run "$STEP" -o good --format csv --udp "127.0.0.1:$P1" --udp-in "$P2"
+    run "$VDTEST" run "$STEP" -o good --format csv --udp "127.0.0.1:$P1" --udp-in "$P2" --udp-watchdog 10s
     [ "$status" -eq 0 ]
-    wait "$BG" || true
+    stop_udp
     start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.3 --throttle 0.2 --bad-every 5
-    run "$VDTEST" run "$STEP" -o bad --format csv --udp "127.0.0.1:$P1" --udp-in "$P2"
+    run "$VDTEST" run "$STEP" -o bad --format csv --udp "127.0.0.1:$P1" --udp-in "$P2" --udp-watchdog 10s
     [ "$status" -eq 0 ]
-    wait "$BG" || true
-    BG=
+    stop_udp
     # one bad magic before every 5th good packet: 361 // 5 = 72
     [ "$(json bad/summary.json 'j["udp_in"]["rejected"]["magic"]')" = 72 ]
     [ "$(json bad/summary.json 'j["udp_in"]["datagrams"] - j["udp_in"]["accepted"]')" = 72 ]
@@ -120,10 +129,11 @@ PY
 }
 
 @test "--realtime --udp-in: a killed sender process stops the run on the watchdog" {
-    start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.1
+    start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.1 --tick sent
     "$VDTEST" run "$STEP" -o kill --udp "127.0.0.1:$P1" --udp-in "$P2" --realtime --udp-watchdog 0.3s 2>run.err &
     RUN=$!
-    sleep 1
+    # kill the sender once it has driven 20 exchanges (however slow the run starts)
+    for _ in $(seq 1200); do [ "$(cat sent 2>/dev/null || echo 0)" -ge 20 ] && break; sleep 0.05; done
     kill -9 "$BG"
     BG=
     rc=0
@@ -131,7 +141,7 @@ PY
     [ "$rc" -eq 3 ]
     grep -q "watchdog" run.err
     # stopped well before the 6 s the scenario lasts
-    [ "$(json kill/summary.json 'j["sim_time_s"] < 5.5 and j["udp_in"]["accepted"] > 10')" = True ]
+    [ "$(json kill/summary.json 'j["sim_time_s"] < 5.5 and j["udp_in"]["accepted"] >= 20')" = True ]
 }
 
 @test "--udp-in: the packet's friction on every wheel brakes the car as the same road friction does" {
@@ -139,9 +149,8 @@ PY
     run "$VDTEST" run "$LOCKED" -o road --format csv --set road.mu=0.3
     run "$VDTEST" run "$LOCKED" -o dry --format csv
     start_udp drive "$P1" --to "127.0.0.1:$P2" --groups mu --mu 0.3
-    run "$VDTEST" run "$LOCKED" -o pkt --format csv --udp "127.0.0.1:$P1" --udp-in "$P2"
-    wait "$BG" || true
-    BG=
+    run "$VDTEST" run "$LOCKED" -o pkt --format csv --udp "127.0.0.1:$P1" --udp-in "$P2" --udp-watchdog 10s
+    stop_udp
     [ "$(json pkt/summary.json 'j["udp_in"]["accepted"]')" = 601 ]
     # The start's equilibrium is the scenario's road's (mu 1: the packets
     # come at the exchanges after it), so the runs differ by the tread
@@ -158,10 +167,9 @@ PY
 
 @test "--udp-in: reset puts the car back at its start, once per rising edge; the clock goes on" {
     start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.05 --throttle 0.3 --reset-at 120
-    run "$VDTEST" run "$STEP" -o rs --format csv --rate 1000 --udp "127.0.0.1:$P1" --udp-in "$P2"
+    run "$VDTEST" run "$STEP" -o rs --format csv --rate 1000 --udp "127.0.0.1:$P1" --udp-in "$P2" --udp-watchdog 10s
     [ "$status" -eq 0 ]
-    wait "$BG" || true
-    BG=
+    stop_udp
     [ "$(json rs/summary.json 'j["udp_in"]["resets"]')" = 1 ]
     # exchange 120 is at step ceil(120 / 0.06) = 2000: the next row starts
     # again from X = 0 at the entry speed, with the time going on
