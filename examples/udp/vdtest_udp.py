@@ -4,7 +4,7 @@
     vdtest_udp.py receive PORT [--host H] [--count N] [--idle S]
         print the VDM -> simulator stream as CSV (one line a packet) on stdout
     vdtest_udp.py drive PORT --to HOST:PORT [--steer RAD] [--throttle X]
-                  [--brake X] [--mu X] [--groups LIST] [--reset-at N]
+                  [--brake X] [--mu X] [--z Z] [--groups LIST] [--reset-at N]
                   [--stop-after N] [--bad-every N]
         for every VDM packet received on PORT, send one simulator -> VDM
         packet to HOST:PORT (the run's --udp-in): a driver that holds the
@@ -74,6 +74,8 @@ def input_packet(seq, a, bad):
     nums[7] = 1.0  # gear: drive (the automatic chooses)
     nums[9] = a.throttle
     nums[10] = a.brake
+    for w in range(4):  # z, dz/dX, dz/dY under each wheel
+        nums[11 + 3 * w] = a.z
     nums[23:27] = [a.mu if a.mu is not None else 1.0] * 4
     flags = 0
     for g in a.groups.split(","):
@@ -127,6 +129,8 @@ def main():
     d.add_argument("--throttle", type=float, default=0.0)
     d.add_argument("--brake", type=float, default=0.0)
     d.add_argument("--mu", type=float, default=None)
+    d.add_argument("--z", type=float, default=0.0, help="surface height under every wheel "
+                   "(level; the road group)")
     d.add_argument("--groups", default="driver", help="what the packets override: "
                    + ",".join(GROUPS) + " (comma-separated; default driver)")
     d.add_argument("--reset-at", type=int, default=0, help="raise reset from packet N on")

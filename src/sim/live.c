@@ -49,6 +49,8 @@ struct vd_live {
 };
 
 static void restore_priority(vd_live *l);
+static void send_row(vd_live *l, const vd_model *m, const double *row);
+static vd_status receive_wait(vd_live *l, vd_model *m, vd_error *err);
 
 static double since(const struct timespec *t0)
 {
@@ -164,8 +166,26 @@ vd_status vd_live_begin(vd_live *l, vd_model *m, long long nsteps, double dt, co
         raise_priority(l);
     l->begun = 1;
     clock_gettime(CLOCK_MONOTONIC, &l->t0);
-    l->next_j = 0;
-    return vd_live_exchange(l, m, 0, row, err);
+    l->next_j = 1;
+    l->exchanges = 1;
+    if (l->out_fd >= 0)
+        send_row(l, m, row);
+    /* exchange 0 waits for the simulator in real time too: the clock
+     * starts when it is there, and the start can stand on its surface */
+    vd_status st = l->in_fd >= 0 ? receive_wait(l, m, err) : VD_OK;
+    clock_gettime(CLOCK_MONOTONIC, &l->t0);
+    l->fed = 0.0;
+    return st;
+}
+
+int vd_live_holding(const vd_live *l)
+{
+    return l->have_in;
+}
+
+void vd_live_restart_from(vd_live *l, const vd_model *m)
+{
+    *l->snap = *m;
 }
 
 /* ---- inputs ----------------------------------------------------------------- */

@@ -85,9 +85,15 @@ int vd_udp_bind(const char *spec, char *why, size_t n);
 
 /* ---- the run loop's hooks (live.c) ------------------------------------------ */
 /* Before the loop (after the equilibrium): the model's snapshot for resets,
- * the jitter buffer, the clock; then exchange 0 at t = 0. */
+ * the jitter buffer, then exchange 0 at t = 0 -- with --udp-in waiting for
+ * the simulator's first packet, real time too -- and the clock's start. */
 vd_status vd_live_begin(vd_live *l, vd_model *m, long long nsteps, double dt, const double *row,
                         vd_error *err);
+/* Does it hold a packet (exchange 0 took one)? */
+int vd_live_holding(const vd_live *l);
+/* The start a reset goes back to (after the start was made again on the
+ * simulator's inputs). */
+void vd_live_restart_from(vd_live *l, const vd_model *m);
 /* Step k's inputs: the driver and force groups over the maneuver's (before
  * the controllers), the brake and surface groups (after them). */
 void vd_live_inputs(const vd_live *l, const vd_model *m, vd_vehicle_inputs *in);

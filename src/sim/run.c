@@ -238,19 +238,34 @@ static int trace_columns(const vd_scenario *sc, int *cols)
     return ncol;
 }
 
-/* The start's row (t = 0) into the trace and, live, exchange 0. */
-static vd_status first_row(vd_trace *tr, vd_live *lv, vd_model *m, const vd_vehicle_inputs *in,
-                           vd_man_run *mr, const int *cols, int ncol, long long nsteps,
-                           double dt, vd_error *err)
+/* The start's row (t = 0) into the trace. */
+static vd_status first_row(vd_trace *tr, vd_model *m, const vd_vehicle_inputs *in,
+                           vd_man_run *mr, const int *cols, int ncol, vd_error *err)
 {
     double all[NSIG], row[NSIG];
     fill_row(m, in, mr, all);
     for (int i = 0; i < ncol; i++)
         row[i] = all[cols[i]];
-    vd_status st = tr ? vd_trace_row(tr, row, err) : VD_OK;
-    if (st == VD_OK && lv)
-        st = vd_live_begin(lv, m, nsteps, dt, all, err);
-    return st;
+    return vd_trace_row(tr, row, err);
+}
+
+/* Live: exchange 0; when it brought the simulator's first packet, the start
+ * is made again under its inputs (its surface, pedals, forces), so that a
+ * simulator's road at another height does not drop the car onto it. */
+static vd_status live_start(vd_live *lv, vd_model *m, vd_vehicle_inputs *in, vd_man_run *mr,
+                            long long nsteps, double dt, vd_error *err)
+{
+    double all[NSIG];
+    fill_row(m, in, mr, all);
+    vd_status st = vd_live_begin(lv, m, nsteps, dt, all, err);
+    if (st != VD_OK || !vd_live_holding(lv))
+        return st;
+    vd_live_inputs(lv, m, in);
+    vd_live_actuators(lv, in);
+    vd_model_equilibrium(m, in);
+    vd_man_run_moved(mr);
+    vd_live_restart_from(lv, m);
+    return VD_OK;
 }
 
 /* The live run's part of step k's end: the exchange when one is due, the
@@ -322,7 +337,9 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     vd_man_run_inputs(mr, 0.0, &in);
     vd_model_equilibrium(m, &in); /* the start under the first step's inputs */
     vd_man_run_moved(mr);
-    if ((tr || lv) && (st = first_row(tr, lv, m, &in, mr, cols, ncol, nsteps, dt, err)) != VD_OK)
+    if (lv && (st = live_start(lv, m, &in, mr, nsteps, dt, err)) != VD_OK)
+        goto cleanup;
+    if (tr && (st = first_row(tr, m, &in, mr, cols, ncol, err)) != VD_OK)
         goto cleanup;
     long long k;
     for (k = 1; k <= nsteps; k++) {

@@ -150,6 +150,7 @@ static int eq_residual(eq_problem *e, const double *q, double *r)
     c.t0 = s->t;
     c.damping = !m->sw.no_damping;
     c.no_tire_forces = m->sw.no_tire_forces;
+    c.env = e->in ? e->in->env : NULL; /* the simulator's surface (model.h) */
     vd_model_rotation(m, c.R, c.trig);
     vd_mulvt(c.R, e->vel, s->vel); /* the pose turns the body axes under it */
     e->s0.vel[0] = s->vel[0];
@@ -291,7 +292,7 @@ static void eq_pose_of(const vd_vehicle_state *s, const double u[3], double *q)
  * four wheels of the car as vd_model_init placed it (level, on Z = its
  * height at rest): roll and pitch of that plane, Z from the plane under the
  * sprung CG. */
-static void eq_guess(const vd_model *m, double *q)
+static void eq_guess(const vd_model *m, const vd_vehicle_inputs *in, double *q)
 {
     const vd_model_geom *g = &m->g;
     const vd_vehicle_state *s = &m->s;
@@ -305,6 +306,8 @@ static void eq_guess(const vd_model *m, double *q)
         y[i] = g->r_wheel[i][1];
         vd_road_query(m->road, s->pos[0] + pw[0], s->pos[1] + pw[1], &hint, &hgt[i], n, &mu,
                       NULL, NULL);
+        if (in->env) /* the simulator's surface (model.h) */
+            vd_wheel_env_apply(in->env, i, &hgt[i], n, &mu);
     }
     double hf = 0.5 * (hgt[VD_FL] + hgt[VD_FR]), hr = 0.5 * (hgt[VD_RL] + hgt[VD_RR]);
     double hl = 0.5 * (hgt[VD_FL] + hgt[VD_RL]), hrt = 0.5 * (hgt[VD_FR] + hgt[VD_RR]);
@@ -370,9 +373,9 @@ double vd_model_equilibrium(vd_model *m, const vd_vehicle_inputs *in)
     e.s0 = m->s;
     e.nq = held ? 10 : 7;
     double q[EQ_NQ_MAX];
-    if (m->s.ang[0] == 0.0 && m->s.ang[1] == 0.0) {
-        eq_guess(m, q); /* the level start of vd_model_init */
-    } else {            /* a pose solved before (another inputs' equilibrium) */
+    if ((m->s.ang[0] == 0.0 && m->s.ang[1] == 0.0) || in->env) {
+        eq_guess(m, in, q); /* the level start of vd_model_init, or a simulator's surface */
+    } else {                /* a pose solved before (another inputs' equilibrium) */
         double u[3] = {0.0, 0.0, 0.0};
         eq_pose_of(&m->s, u, q);
     }

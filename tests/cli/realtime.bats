@@ -152,16 +152,39 @@ PY
     run "$VDTEST" run "$LOCKED" -o pkt --format csv --udp "127.0.0.1:$P1" --udp-in "$P2" --udp-watchdog 10s
     stop_udp
     [ "$(json pkt/summary.json 'j["udp_in"]["accepted"]')" = 601 ]
-    # The start's equilibrium is the scenario's road's (mu 1: the packets
-    # come at the exchanges after it), so the runs differ by the tread
-    # deflections of that start, a transient gone long before the brake at
-    # 1 s: the locked-wheel end speed agrees to 1e-4 (measured 2.5e-5),
-    # while on the dry road the car ends at a quite other speed.
+    # The start is made on the road's mu 1 first, then again on the first
+    # packet's 0.3: the solve from another first guess ends a few digits
+    # away from the road run's, so the runs are not byte-identical but the
+    # locked-wheel end speed agrees to 1e-5 (measured 1.7e-6), while on the
+    # dry road the car ends at a quite other speed.
     python3 - road/summary.json pkt/summary.json dry/summary.json <<'PY'
 import json, sys
 r, p, d = (json.load(open(f))["kpis"]["final_speed_kmh"] for f in sys.argv[1:])
-assert abs(p - r) <= 1e-4 * r, (p, r)
+assert abs(p - r) <= 1e-5 * r, (p, r)
 assert abs(d - r) > 5, (d, r)
+PY
+}
+
+@test "--udp-in: a simulator's level road 2 m up carries the car as the scenario's road does, 2 m higher" {
+    SIG='simulation.signals=[timer, X, Y, Z, vx, yaw_vel, Fz_FL, Fz_RR]'
+    run "$VDTEST" run "$STEP" -o flat --format csv --set "$SIG"
+    start_udp drive "$P1" --to "127.0.0.1:$P2" --groups road --z 2.0
+    run "$VDTEST" run "$STEP" -o up --format csv --set "$SIG" --udp "127.0.0.1:$P1" --udp-in "$P2" --udp-watchdog 10s
+    [ "$status" -eq 0 ]
+    stop_udp
+    # the start stands on the first packet's surface (no 2 m drop): every
+    # row's Z is the flat run's + 2 m, and the motion is the same, within
+    # the trace's resolution (a height 2 m up changes the last bits of the
+    # contact's differences only)
+    python3 - flat/trace.csv up/trace.csv <<'PY'
+import csv, sys
+a, b = ([r for r in csv.DictReader(open(f)) if r["timer"][:1].isdigit()] for f in sys.argv[1:])
+assert len(a) == len(b) == 601
+for x, y in zip(a, b):
+    assert abs(float(y["Z"]) - float(x["Z"]) - 2.0) <= 1.5e-4, (x["timer"], x["Z"], y["Z"])
+    for k in ("X", "Y", "vx", "yaw_vel", "Fz_FL", "Fz_RR"):
+        res = 10 ** -len(x[k].split(".")[1]) if "." in x[k] else 1
+        assert abs(float(y[k]) - float(x[k])) <= 1.01 * res, (x["timer"], k, x[k], y[k])
 PY
 }
 
