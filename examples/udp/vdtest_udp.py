@@ -5,7 +5,7 @@
         print the VDM -> simulator stream as CSV (one line a packet) on stdout
     vdtest_udp.py drive PORT --to HOST:PORT [--steer RAD] [--throttle X]
                   [--brake X] [--mu X] [--z Z] [--groups LIST] [--reset-at N]
-                  [--stop-after N] [--bad-every N]
+                  [--stop-after N] [--bad-every N] [--repeat-every N]
         for every VDM packet received on PORT, send one simulator -> VDM
         packet to HOST:PORT (the run's --udp-in): a driver that holds the
         steering wheel, pedals (and friction) it is given
@@ -105,6 +105,8 @@ def drive(a):
         if a.bad_every and seq % a.bad_every == a.bad_every - 1:
             s.sendto(input_packet(seq, a, True), (host, int(port)))  # counted, dropped
         s.sendto(input_packet(seq, a, False), (host, int(port)))
+        if a.repeat_every and seq % a.repeat_every == a.repeat_every - 1:
+            s.sendto(input_packet(seq, a, False), (host, int(port)))  # same watchdog: stale
         seq += 1
         if a.tick:
             with open(a.tick, "w") as t:
@@ -136,6 +138,8 @@ def main():
     d.add_argument("--reset-at", type=int, default=0, help="raise reset from packet N on")
     d.add_argument("--stop-after", type=int, default=0, help="fall silent after N packets")
     d.add_argument("--tick", help="write the number of packets sent into this file")
+    d.add_argument("--repeat-every", type=int, default=0,
+                   help="send every Nth packet twice (the copy is stale: same watchdog)")
     d.add_argument("--bad-every", type=int, default=0, help="also send a bad magic every N")
     a = ap.parse_args()
     receive(a) if a.cmd == "receive" else drive(a)

@@ -102,18 +102,21 @@ PY
     [ "$(json d1/summary.json 'len(j["udp_in"]["notes"])')" = 1 ]
 }
 
-@test "--udp-in: malformed packets are counted and dropped, never applied" {
+@test "--udp-in: malformed and stale packets are counted and dropped, never applied" {
     start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.3 --throttle 0.2
     run "$VDTEST" run "$STEP" -o good --format csv --udp "127.0.0.1:$P1" --udp-in "$P2" --udp-watchdog 10s
     [ "$status" -eq 0 ]
     stop_udp
-    start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.3 --throttle 0.2 --bad-every 5
+    start_udp drive "$P1" --to "127.0.0.1:$P2" --steer 0.3 --throttle 0.2 --bad-every 5 --repeat-every 7
     run "$VDTEST" run "$STEP" -o bad --format csv --udp "127.0.0.1:$P1" --udp-in "$P2" --udp-watchdog 10s
     [ "$status" -eq 0 ]
     stop_udp
     # one bad magic before every 5th good packet: 361 // 5 = 72
     [ "$(json bad/summary.json 'j["udp_in"]["rejected"]["magic"]')" = 72 ]
-    [ "$(json bad/summary.json 'j["udp_in"]["datagrams"] - j["udp_in"]["accepted"]')" = 72 ]
+    # and a stale copy (the same watchdog count) after every 7th: 361 // 7 = 51,
+    # not taken, so the next exchange still waits for the next fresh one
+    [ "$(json bad/summary.json 'j["udp_in"]["repeated"]')" = 51 ]
+    [ "$(json bad/summary.json 'j["udp_in"]["datagrams"] - j["udp_in"]["accepted"]')" = 123 ]
     cmp good/trace.csv bad/trace.csv
 }
 
