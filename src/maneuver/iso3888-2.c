@@ -31,10 +31,12 @@ static void defaults(void *p)
 {
     avoid_params *a = p;
     vd_course_params_defaults(&a->course);
-    /* the body turns against its path by the sideslip angle: at the
-     * limit ~3 deg (docs/model.md, ISO 3888-2), which moves the front
-     * corners (1.9 m ahead of the sedan's CG) 0.1 m */
-    a->line_margin = 0.10;
+    /* the driver's aim: the verdict is the monitor's, on the real body
+     * (its yaw and sideslip), so this is how close the line runs, not an
+     * allowance. The steady sideslip at the line's peak moves the body's
+     * ends ~0.015 m (docs/model.md, "The ISO 3888-2 line"); the rest is
+     * left for the driver's tracking error beside the cones */
+    a->line_margin = 0.05;
     /* the sedan's yaw rate peaks 0.445 s after a steering step (ISO 7401
      * at 80 km/h, golden/step-steer-80): a reversal of the curvature
      * quicker than that, at the 65 km/h of the class, i.e. over less than

@@ -15,57 +15,6 @@
 #include "valid_util.h"
 #include "vdtest/control.h"
 
-#define CA_MAXROW 40000
-#define CA_NCOL 64
-
-typedef struct ca_trace {
-    int n, ncol;
-    char name[CA_NCOL][32];
-    double *v; /* n x ncol */
-} ca_trace;
-
-static int ca_col(const ca_trace *t, const char *name)
-{
-    for (int j = 0; j < t->ncol; j++)
-        if (!strcmp(t->name[j], name))
-            return j;
-    return -1;
-}
-
-static double ca_at(const ca_trace *t, int row, int col)
-{
-    return col < 0 ? NAN : t->v[(size_t)row * (size_t)t->ncol + (size_t)col];
-}
-
-static int ca_read(const char *path, ca_trace *t)
-{
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return -1;
-    static char line[1 << 16];
-    memset(t, 0, sizeof *t);
-    t->v = malloc(sizeof(double) * CA_MAXROW * CA_NCOL);
-    if (!fgets(line, sizeof line, f) || !t->v) {
-        fclose(f);
-        return -1;
-    }
-    for (char *tok = strtok(line, ",\r\n"); tok && t->ncol < CA_NCOL; tok = strtok(NULL, ",\r\n"))
-        snprintf(t->name[t->ncol++], sizeof t->name[0], "%s", tok);
-    if (!fgets(line, sizeof line, f)) /* units */
-        t->n = 0;
-    while (t->n < CA_MAXROW && fgets(line, sizeof line, f)) {
-        char *p = line;
-        for (int j = 0; j < t->ncol; j++) {
-            t->v[(size_t)t->n * (size_t)t->ncol + (size_t)j] = strtod(p, &p);
-            if (*p == ',')
-                p++;
-        }
-        t->n++;
-    }
-    fclose(f);
-    return 0;
-}
-
 /* the car's controller list: the named built-ins at period (0: every step) */
 static void ca_controllers(vd_vehicle_params *p, const char *const *names, int n, double period)
 {
@@ -77,7 +26,7 @@ static void ca_controllers(vd_vehicle_params *p, const char *const *names, int n
 }
 
 /* run sc with veh; the trace (all signals, 1 kHz, CSV) into tr when given */
-static int ca_run(vd_scenario *sc, const vd_vehicle_params *veh, vd_result *res, ca_trace *tr)
+static int ca_run(vd_scenario *sc, const vd_vehicle_params *veh, vd_result *res, valid_trace *tr)
 {
     char path[4096];
     static int nrun;
@@ -96,7 +45,7 @@ static int ca_run(vd_scenario *sc, const vd_vehicle_params *veh, vd_result *res,
         vd_test_report("run failed: %s", err.msg);
         return -1;
     }
-    return tr ? ca_read(path, tr) : 0;
+    return tr ? valid_trace_read(path, tr) : 0;
 }
 
 /* What a braking trace shows, per wheel, from the first pressure drop of
@@ -113,50 +62,51 @@ typedef struct ca_abs {
 
 static const char *const ca_w[4] = {"FL", "FR", "RL", "RR"};
 
-static int ca_wcol(const ca_trace *t, const char *sig, int i)
+static int ca_wcol(const valid_trace *t, const char *sig, int i)
 {
     char nm[32];
     snprintf(nm, sizeof nm, "%s_%s", sig, ca_w[i]);
-    return ca_col(t, nm);
+    return valid_trace_col(t, nm);
 }
 
 /* the control window: first drop of any wheel's pressure by 2 bar below its
  * running maximum, to the last row above 3 m/s */
-static void ca_window(const ca_trace *t, ca_abs *o)
+static void ca_window(const valid_trace *t, ca_abs *o)
 {
-    int ct = ca_col(t, "timer"), cb = ca_col(t, "brake_pedal"), cv = ca_col(t, "vx");
+    int ct = valid_trace_col(t, "timer"), cb = valid_trace_col(t, "brake_pedal"),
+        cv = valid_trace_col(t, "vx");
     double pmax[4] = {0};
     o->t_brake = o->t0 = o->t1 = NAN;
     for (int r = 0; r < t->n; r++) {
-        double tt = ca_at(t, r, ct);
-        if (isnan(o->t_brake) && ca_at(t, r, cb) > 0.0)
+        double tt = valid_trace_at(t, r, ct);
+        if (isnan(o->t_brake) && valid_trace_at(t, r, cb) > 0.0)
             o->t_brake = tt;
         for (int i = 0; i < 4 && isnan(o->t0); i++) {
-            double p = ca_at(t, r, ca_wcol(t, "p_brake", i));
+            double p = valid_trace_at(t, r, ca_wcol(t, "p_brake", i));
             pmax[i] = fmax(pmax[i], p);
             if (pmax[i] - p > 2e5)
                 o->t0 = tt;
         }
-        if (ca_at(t, r, cv) > 3.0)
+        if (valid_trace_at(t, r, cv) > 3.0)
             o->t1 = tt;
     }
 }
 
-static void ca_analyse(const ca_trace *t, const vd_vehicle_params *veh, ca_abs *o)
+static void ca_analyse(const valid_trace *t, const vd_vehicle_params *veh, ca_abs *o)
 {
     memset(o, 0, sizeof *o);
     ca_window(t, o);
-    int ct = ca_col(t, "timer");
+    int ct = valid_trace_col(t, "timer");
     for (int i = 0; i < 4; i++) {
         int cp = ca_wcol(t, "p_brake", i), cs = ca_wcol(t, "slip", i), cz = ca_wcol(t, "Fz", i);
         double hi = 0.0, n = 0.0;
         int rising = 1;
         for (int r = 0; r < t->n; r++) {
-            double tt = ca_at(t, r, ct), p = ca_at(t, r, cp);
+            double tt = valid_trace_at(t, r, ct), p = valid_trace_at(t, r, cp);
             if (tt < o->t0 || tt > o->t1)
                 continue;
-            o->slip[i] += -ca_at(t, r, cs);
-            o->fz[i] += ca_at(t, r, cz);
+            o->slip[i] += -valid_trace_at(t, r, cs);
+            o->fz[i] += valid_trace_at(t, r, cz);
             n += 1.0;
             if (rising && p < hi - 5e5) {
                 o->cycles[i]++;
@@ -178,9 +128,9 @@ static void ca_analyse(const ca_trace *t, const vd_vehicle_params *veh, ca_abs *
                                   valid_tire(tp, "fz_nom"));
     }
     for (int r = 0; r < t->n; r++)
-        if (ca_at(t, r, ct) >= o->t_brake + 1.0) {
-            o->dp_rate = fabs(ca_at(t, r, ca_wcol(t, "p_brake", 0)) -
-                              ca_at(t, r, ca_wcol(t, "p_brake", 1)));
+        if (valid_trace_at(t, r, ct) >= o->t_brake + 1.0) {
+            o->dp_rate = fabs(valid_trace_at(t, r, ca_wcol(t, "p_brake", 0)) -
+                              valid_trace_at(t, r, ca_wcol(t, "p_brake", 1)));
             break;
         }
 }
@@ -214,7 +164,7 @@ static double ca_abs_run(const char *name, int k, ca_abs *o, vd_result *res)
 {
     vd_scenario sc;
     vd_vehicle_params veh;
-    ca_trace tr;
+    valid_trace tr;
     if (valid_scenario(name, k, &sc, &veh) || (ca_controllers(&veh, ca_abs_only, 1, 0.0), 0) ||
         ca_abs_vehicle_params(&veh) || ca_run(&sc, &veh, res, &tr)) {
         CHECK(0);
@@ -305,20 +255,21 @@ TEST(valid_ctl_abs_split_and_steps)
 
 /* speed at 5 s and the front (driven on both cars: FWD sedan, AWD SUV) wheels'
  * mean drive slip and slip difference over 1..5 s of a run */
-static void ca_launch_figures(const ca_trace *t, double *v5, double *slip, double *diff)
+static void ca_launch_figures(const valid_trace *t, double *v5, double *slip, double *diff)
 {
-    int ct = ca_col(t, "timer"), cv = ca_col(t, "vx");
+    int ct = valid_trace_col(t, "timer"), cv = valid_trace_col(t, "vx");
     double sum = 0.0, dsum = 0.0, n = 0.0;
     *v5 = NAN;
     for (int r = 0; r < t->n; r++) {
-        double tt = ca_at(t, r, ct);
+        double tt = valid_trace_at(t, r, ct);
         if (tt < 1.0 || tt > 5.0)
             continue;
-        double s0 = ca_at(t, r, ca_wcol(t, "slip", 0)), s1 = ca_at(t, r, ca_wcol(t, "slip", 1));
+        double s0 = valid_trace_at(t, r, ca_wcol(t, "slip", 0)),
+               s1 = valid_trace_at(t, r, ca_wcol(t, "slip", 1));
         sum += 0.5 * (s0 + s1);
         dsum += fabs(s0 - s1);
         n += 1.0;
-        *v5 = ca_at(t, r, cv);
+        *v5 = valid_trace_at(t, r, cv);
     }
     *slip = sum / n;
     *diff = dsum / n;
@@ -345,7 +296,7 @@ TEST(valid_ctl_tcs_launch)
             for (int on = 0; on < 2; on++) {
                 vd_scenario sc;
                 vd_vehicle_params veh;
-                ca_trace tr;
+                valid_trace tr;
                 if (valid_scenario("accel-full-throttle", k, &sc, &veh)) {
                     CHECK(0);
                     return;

@@ -15,7 +15,7 @@
 
 #define A0 60.0        /* the shipped scenario's start station [m] */
 #define RAD 0.15       /* cone radius [m] (the default) */
-#define MARGIN 0.10    /* the default line_margin [m] */
+#define MARGIN 0.05    /* the default line_margin [m] */
 #define DS 0.005       /* sampling of the line [m] */
 #define TRANSITION 8.0 /* the default line_transition [m] */
 
@@ -163,47 +163,111 @@ TEST(valid_iso3888_2_line)
     }
 }
 
-/* The entry-speed procedure of the shipped scenario for each car: the
- * traced run (at max_pass_speed_kmh) hits no cone and is a pass. The pass speed is bounded by the tire's friction on the line's
- * peak curvature: a car that follows the line at v needs v^2 k_max of
- * lateral acceleration there (at least, with the speed it has left after
- * coasting), which cannot exceed mu g; and the run's own maximum a_y stays
- * below mu g (both within 2 %: the tires' peak friction at the loads of the
- * run, TMeasy's and MF's, is within 2 % of the road's mu here). The figures
- * of the note: v^2 k_max at the pass speed and at 65 km/h against mu g. */
+/* The shipped scenario's cars: production cars of the class, ESC on. */
+static const char *const esc_cars[VALID_NVEH] = {"sedan-1600-esc", "suv-1600-esc"};
+
+/* The shipped scenario with vehicles/CAR.yaml and one more override (path
+ * NULL: none), run with a 100 Hz CSV trace to TRACE (NULL: none). */
+static int avoid_run(const char *car, const char *path, const char *value, const char *trace,
+                     vd_scenario *sc, vd_vehicle_params *p, vd_result *res)
+{
+    char file[2048], veh[2048];
+    snprintf(file, sizeof file, "%s/scenarios/iso3888-2-avoidance.yaml", vd_test_srcdir());
+    snprintf(veh, sizeof veh, "%s/vehicles/%s.yaml", vd_test_srcdir(), car);
+    vd_override ov[2] = {{"vehicle", veh}, {path, value}};
+    static vd_errlist errs;
+    memset(&errs, 0, sizeof errs);
+    if (vd_config_load(file, ov, path ? 2 : 1, sc, p, &errs) != VD_OK) {
+        CHECK_MSG(0, "%s: %s", car, errs.n ? errs.e[0].msg : "did not load");
+        return -1;
+    }
+    vd_run_options opt = {.trace_path = trace, .format = VD_FMT_CSV, .output_rate = 100.0};
+    vd_error err;
+    memset(&err, 0, sizeof err);
+    if (vd_run(sc, p, &opt, res, &err) != VD_OK) {
+        CHECK_MSG(0, "%s: %s", car, err.msg);
+        return -1;
+    }
+    return 0;
+}
+
+/* The station of the line's peak curvature. */
+static double peak_station(const vd_course *c)
+{
+    double best = 0.0, at = A0;
+    for (double s = A0; s < A0 + 75.0; s += DS) {
+        double r, dr, ddr;
+        vd_course_offset(c, s, &r, &dr, &ddr);
+        double k = fabs(ddr) / pow(1.0 + dr * dr, 1.5);
+        if (k > best) {
+            best = k;
+            at = s;
+        }
+    }
+    return at;
+}
+
+/* The traced run's speed where its station first reaches s [m/s]. */
+static double speed_at(const char *trace, double s)
+{
+    valid_trace t;
+    if (valid_trace_read(trace, &t) != 0)
+        return NAN;
+    int cs = valid_trace_col(&t, "s"), cv = valid_trace_col(&t, "vx");
+    double v = NAN;
+    for (int r = 0; r < t.n && isnan(v); r++)
+        if (valid_trace_at(&t, r, cs) >= s)
+            v = valid_trace_at(&t, r, cv);
+    free(t.v);
+    return v;
+}
+
+/* The entry-speed procedure of the shipped scenario (ESC on, as production
+ * cars are tested) for each car: the traced run (at max_pass_speed_kmh)
+ * hits no cone and is a pass. The friction bounds it: a car that follows the
+ * line needs v^2 k_max of lateral acceleration where the line peaks, at the
+ * speed it has left there (coasting, and the ESC's braking), and neither
+ * that nor the run's own largest a_y can exceed mu g (within 2 %: the
+ * tires' peak friction at the run's loads is within 2 % of the road's mu).
+ * The ESC raises the pass speed: with it switched off the same car passes
+ * at a lower entry speed (its yaw overshoots at the reversal into lane 3).
+ * The sedan reaches the 65-70 km/h credited to cars of its class. */
 TEST(valid_iso3888_2_pass_speed)
 {
     for (int v = 0; v < VALID_NVEH; v++) {
         static vd_scenario sc;
         static vd_vehicle_params p;
-        if (valid_scenario("iso3888-2-avoidance", v, &sc, &p) != 0)
+        static vd_result res;
+        char trace[512];
+        snprintf(trace, sizeof trace, "%s/vd_iso3888_2_%d.csv", vd_test_tmpdir(), v);
+        if (avoid_run(esc_cars[v], NULL, NULL, trace, &sc, &p, &res) != 0)
             return;
-        vd_result res;
-        vd_error err;
-        vd_run_options opt = {0};
-        if (vd_run(&sc, &p, &opt, &res, &err) != VD_OK) {
-            CHECK_MSG(0, "%s: %s", valid_vehicle_names[v], err.msg);
-            return;
-        }
         double vp = valid_kpi(&res, "max_pass_speed_kmh") / 3.6;
-        CHECK_MSG(!isnan(vp), "%s: no speed passes", valid_vehicle_names[v]);
+        CHECK_MSG(!isnan(vp), "%s: no speed passes", esc_cars[v]);
         CHECK(res.verdict == VD_PASS);
         CHECK(valid_kpi(&res, "cone_hits") == 0.0);
         CHECK_NEAR(valid_kpi(&res, "entry_speed_kmh") / 3.6, vp, 0.1); /* the traced run */
         vd_course *c = calloc(1, sizeof *c);
         vd_iso3888_2_course(c, &p, A0, RAD, MARGIN, TRANSITION);
-        double kmax, jump, mug = sc.road.mu * VG;
+        double kmax, jump, mug = sc.road.mu * VG, s_pk = peak_station(c);
         line_stats(c, &kmax, &jump);
         free(c);
-        double ay_max = valid_kpi(&res, "max_ay_mps2");
-        CHECK(vp * vp * kmax <= 1.02 * mug);
+        double v_pk = speed_at(trace, s_pk), ay_max = valid_kpi(&res, "max_ay_mps2");
+        remove(trace);
+        CHECK_MSG(v_pk * v_pk * kmax <= 1.02 * mug, "%s: %.2f m/s^2", esc_cars[v],
+                  v_pk * v_pk * kmax);
         CHECK(ay_max <= 1.02 * mug);
-        double v65 = 65.0 / 3.6;
-        vd_test_report("%s: max pass speed %.0f km/h, its demand v^2 k_max %.2f m/s^2, run's max "
-                       "a_y %.2f, mu g %.2f; at 65 km/h the line would need %.2f m/s^2 (%.0f %% "
-                       "of mu g); k_max %.5f 1/m: mu g / k_max gives %.1f km/h at most",
-                       valid_vehicle_names[v], vp * 3.6, vp * vp * kmax, ay_max, mug,
-                       v65 * v65 * kmax, 100.0 * v65 * v65 * kmax / mug, kmax,
-                       sqrt(mug / kmax) * 3.6);
+        if (v == 0)
+            CHECK_MSG(vp * 3.6 >= 65.0 - 1e-6, "sedan: %.0f km/h", vp * 3.6);
+        if (avoid_run(esc_cars[v], "control", "{esc: off}", NULL, &sc, &p, &res) != 0)
+            return;
+        double v_off = valid_kpi(&res, "max_pass_speed_kmh") / 3.6;
+        CHECK_MSG(v_off < vp, "%s: ESC off %.0f km/h, on %.0f", esc_cars[v], v_off * 3.6,
+                  vp * 3.6);
+        vd_test_report("%s: max pass speed %.0f km/h (ESC off %.0f); at the line's peak (station "
+                       "%.1f m, k_max %.5f 1/m) %.1f km/h, demand v^2 k_max %.2f m/s^2; run's "
+                       "max a_y %.2f, mu g %.2f",
+                       esc_cars[v], vp * 3.6, v_off * 3.6, s_pk, kmax, v_pk * 3.6,
+                       v_pk * v_pk * kmax, ay_max, mug);
     }
 }

@@ -1,6 +1,7 @@
 /* vdtest — helpers of the physics validation tests (see valid_util.h). */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -173,4 +174,48 @@ double valid_table_at(const vd_curve *c, double x)
         if (x <= c->x[j + 1])
             return c->y[j] + (c->y[j + 1] - c->y[j]) * (x - c->x[j]) / (c->x[j + 1] - c->x[j]);
     return c->y[c->n - 1];
+}
+
+/* ---- traces written by vd_run as CSV (header, units row, rows) ---- */
+int valid_trace_col(const valid_trace *t, const char *name)
+{
+    for (int j = 0; j < t->ncol; j++)
+        if (!strcmp(t->name[j], name))
+            return j;
+    return -1;
+}
+
+double valid_trace_at(const valid_trace *t, int row, int col)
+{
+    return col < 0 ? NAN : t->v[(size_t)row * (size_t)t->ncol + (size_t)col];
+}
+
+int valid_trace_read(const char *path, valid_trace *t)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return -1;
+    static char line[1 << 16];
+    memset(t, 0, sizeof *t);
+    t->v = malloc(sizeof(double) * VALID_TRACE_MAXROW * VALID_TRACE_NCOL);
+    if (!fgets(line, sizeof line, f) || !t->v) {
+        fclose(f);
+        return -1;
+    }
+    for (char *tok = strtok(line, ",\r\n"); tok && t->ncol < VALID_TRACE_NCOL;
+         tok = strtok(NULL, ",\r\n"))
+        snprintf(t->name[t->ncol++], sizeof t->name[0], "%s", tok);
+    if (!fgets(line, sizeof line, f)) /* units */
+        t->n = 0;
+    while (t->n < VALID_TRACE_MAXROW && fgets(line, sizeof line, f)) {
+        char *p = line;
+        for (int j = 0; j < t->ncol; j++) {
+            t->v[(size_t)t->n * (size_t)t->ncol + (size_t)j] = strtod(p, &p);
+            if (*p == ',')
+                p++;
+        }
+        t->n++;
+    }
+    fclose(f);
+    return 0;
 }

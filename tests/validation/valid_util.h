@@ -71,4 +71,20 @@ void valid_flat_road(vd_road_params *rp, vd_road *road, double mu);
 /* FNV-1a 64-bit over bytes. */
 unsigned long long valid_fnv1a(const void *data, unsigned long n, unsigned long long h);
 
+#define VALID_TRACE_MAXROW 40000 /* rows read at most */
+#define VALID_TRACE_NCOL 64
+
+typedef struct valid_trace {
+    int n, ncol;
+    char name[VALID_TRACE_NCOL][32];
+    double *v; /* n x ncol */
+} valid_trace;
+/* Read a CSV trace of vd_run (header, units row, rows; t->v allocated,
+ * the caller frees it); 0 on success. */
+int valid_trace_read(const char *path, valid_trace *t);
+/* Column of a signal by name, -1 when absent. */
+int valid_trace_col(const valid_trace *t, const char *name);
+/* Value at a row and column (NaN for column -1). */
+double valid_trace_at(const valid_trace *t, int row, int col);
+
 #endif
