@@ -12,7 +12,8 @@
  * brake_max_speed (production systems: up to 40-80 km/h, where the brake
  * energy stays small); both hand back when the driver brakes.
  *
- * The drive slip is measured from the wheel speeds only: against the mean
+ * The drive slip is measured from the wheel speeds and the yaw rate (each
+ * wheel's speed compensated for its place in a turn, r y_i): against the mean
  * circumferential speed of the undriven wheels, or, when every wheel is
  * driven (AWD), against the slowest wheel's speed kept within ref_margin
  * of what the longitudinal accelerometer predicts (a braked or spinning
@@ -74,6 +75,7 @@ static const vd_ctl_param_def tcs_params[] = {
 typedef struct tcs_self {
     double p[P_COUNT];
     double r[4];
+    double y[4]; /* each wheel's lateral position, + left (half the track) [m] */
     int driven[4], ndriven;
     double t_prev, vref;
     int started;
@@ -95,6 +97,7 @@ static void *tcs_init(const vd_ctl_vehicle *car, const double *param, char *err,
         s->p[k] = param[k];
     for (int i = 0; i < 4; i++) {
         s->r[i] = car->rolling_radius[i];
+        s->y[i] = (i % 2 ? -0.5 : 0.5) * car->track[i / 2];
         s->driven[i] = car->driven[i] != 0;
         s->ndriven += s->driven[i];
     }
@@ -199,8 +202,12 @@ static int tcs_step(void *self, const vd_ctl_sensors *in, vd_ctl_actuators *out,
     tcs_self *s = self;
     double dt = s->started ? in->t - s->t_prev : 0.0, v[4], slip[4];
     s->t_prev = in->t;
+    /* cornering compensation: in a turn at yaw rate r the outer wheels run
+     * faster by r times half the track, which is not spin (0.05 of slip at
+     * 0.5 rad/s and 15 m/s, the brake loop's threshold); each wheel's
+     * speed is taken back to the body's centre line */
     for (int i = 0; i < 4; i++)
-        v[i] = in->wheel_speed[i] * s->r[i];
+        v[i] = in->wheel_speed[i] * s->r[i] + in->yaw_rate * s->y[i];
     s->vref = tcs_reference(s, v, in->ax, dt);
     s->started = 1;
     if (in->master_pressure > s->p[P_P_MIN]) {

@@ -161,14 +161,15 @@ simulation: {duration: 5 s, format: csv}'
 }
 
 @test "an abs-pi in a vehicle's list is the abs block's controller: vehicle.abs.* reaches it" {
-    # sedan-1600-esc lists [esc, abs-pi] without abs-pi params: the PI
-    # servo holds the block's target slip (0.15; its mean runs ~0.03 above
-    # the target, docs/control.md), and a lower target moves the mean slip
+    # a car listing [esc, abs-pi] without abs-pi params: the PI servo
+    # holds the block's target slip (0.15; its mean runs ~0.03 above the
+    # target, docs/control.md), and a lower target moves the mean slip
     # down with it -- were the block ignored, both runs would be the same
+    printf 'base: sedan-1600.yaml\nname: sedan-pi\ncontrollers:\n  - {builtin: esc, period: 10 ms}\n  - {builtin: abs-pi}\n' >vehicles/sedan-pi.yaml
     slip() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["kpis"]["abs_slip_mean"])' "$1"; }
-    run "$VDTEST" run scenarios/braking-100-0-abs.yaml --set vehicle=vehicles/sedan-1600-esc.yaml -o a
+    run "$VDTEST" run scenarios/braking-100-0-abs.yaml --set vehicle=vehicles/sedan-pi.yaml -o a
     [ "$status" -eq 0 ]
-    run "$VDTEST" run scenarios/braking-100-0-abs.yaml --set vehicle=vehicles/sedan-1600-esc.yaml \
+    run "$VDTEST" run scenarios/braking-100-0-abs.yaml --set vehicle=vehicles/sedan-pi.yaml \
         --set vehicle.abs.target_slip=0.05 -o b
     [ "$status" -le 1 ]
     a=$(slip a/summary.json) b=$(slip b/summary.json)
@@ -184,7 +185,7 @@ simulation: {duration: 5 s, format: csv}'
     grep -q '"name": "esc"' off/summary.json && false
     run --separate-stderr "$VDTEST" run scenarios/sine-with-dwell.yaml --set control.escc=off -o bad
     [ "$status" -eq 2 ]
-    [[ "$stderr" == *"no controller 'escc' in this run (its controllers: esc, abs-pi)"* ]]
+    [[ "$stderr" == *"no controller 'escc' in this run (its controllers: tcs, esc, abs)"* ]]
     [ ! -e bad ]
     run --separate-stderr "$VDTEST" run scenarios/step-steer-80.yaml --set sensors.yaw_rat.noise=0.5deg/s -o bad
     [ "$status" -eq 2 ]

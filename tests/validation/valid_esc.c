@@ -60,31 +60,24 @@ static double measured_understeer(const char *vehicle)
     return valid_kpi(&res, "understeer_gradient_deg_per_g");
 }
 
-/* The loaded car's chain becomes [esc, its own ABS]: the ESC at 10 ms
- * (production ESC units run at 5-20 ms) with its reference calibrated on
- * the car's measured understeer gradient us [deg/g]. */
-static void with_esc_on(double us, double enabled)
+/* The loaded car's ESC (in its vehicle file's chain) with its own
+ * `enabled` set to 0: in the chain, called at its period, requesting
+ * nothing. */
+static void esc_disabled_in_chain(void)
 {
-    vd_ctl_spec own[VD_CTL_MAX_CHAIN], esc;
-    int n = vd_ctl_vehicle_specs(&veh, veh.abs.enabled, own, VD_CTL_MAX_CHAIN - 1);
     const vd_ctl_plugin *d = vd_ctl_builtin_find("esc");
     CHECK(d != NULL);
-    if (!d)
-        return;
-    vd_ctl_spec_builtin(&esc, d, 0.01, VD_CTL_FROM_VEHICLE);
-    for (int k = 0; d->params[k].name; k++) {
-        if (strcmp(d->params[k].name, "measured_k") == 0)
-            esc.param[k] = 1;
-        if (strcmp(d->params[k].name, "understeer_gradient") == 0)
-            esc.param[k] = us;
-        if (strcmp(d->params[k].name, "enabled") == 0)
-            esc.param[k] = enabled;
+    int found = 0;
+    for (int i = 0; d && i < veh.controllers.n; i++) {
+        vd_ctl_spec *c = &veh.controllers.c[i];
+        if (strcmp(c->name, "esc") != 0)
+            continue;
+        for (int k = 0; d->params[k].name; k++)
+            if (strcmp(d->params[k].name, "enabled") == 0)
+                c->param[k] = 0;
+        found = 1;
     }
-    veh.controllers.given = 1;
-    veh.controllers.n = 0;
-    veh.controllers.c[veh.controllers.n++] = esc;
-    for (int i = 0; i < n; i++)
-        veh.controllers.c[veh.controllers.n++] = own[i];
+    CHECK_MSG(found, "no esc in %s's chain", veh.name);
 }
 
 /* ---- the criteria from the trace ----------------------------------------------- */
@@ -277,10 +270,10 @@ TEST(valid_esc_fishhook)
     double off_time = valid_kpi(&res, "tip_up_time_s");
     CHECK(off_tip > 0);
     /* the ESC's own enabled 0 (in the chain, requesting nothing): the run
-     * is the car's without it to the last digit */
-    if (load("fishhook", "suv-1600", NULL, 0))
+     * is the car's with it switched off to the last digit */
+    if (load("fishhook", "suv-1600-esc", NULL, 0))
         return;
-    with_esc_on(2.53, 0); /* (the gradient of a disabled ESC matters not) */
+    esc_disabled_in_chain();
     if (run(NULL))
         return;
     CHECK(valid_kpi(&res, "tip_up_speed_kmh") == off_tip);
