@@ -475,3 +475,56 @@ TEST(ctl_tcs_launch)
         }
     }
 }
+
+/* The TCS in a steady left turn, the wheels rolling freely: at yaw rate r
+ * each wheel runs at u - r y_i (y_i = +-t/2, + left), so the outer front
+ * wheel is faster than the inner one by r t / u = 0.5 * 1.54 / 15 = 0.051
+ * of slip, above the brake loop's 0.05 threshold. That is not spin: with
+ * the yaw rate on the bus the TCS leaves every wheel to the driver and the
+ * engine alone for 1 s of 10 ms calls. The same wheel speeds with the yaw
+ * rate read as 0 (a TCS that does not compensate for the turn) do brake
+ * the outer front wheel -- the case the compensation is there for. */
+static int tcs_turn_interventions(double yaw_rate_on_bus)
+{
+    qc c;
+    qc_init(&c, 15.0, &QC_DRY, &QC_DRY);
+    double param[32];
+    int n = 0;
+    for (; vd_ctl_tcs.params[n].name; n++)
+        param[n] = vd_ctl_tcs.params[n].value;
+    vd_ctl_vehicle car;
+    qc_car_data(&c, &car, 1e-2);
+    car.track[0] = car.track[1] = 1.54; /* vehicles/sedan-1600.yaml */
+    char err[200];
+    void *self = vd_ctl_tcs.init(&car, param, err, sizeof err);
+    CHECK(self != NULL);
+    if (!self)
+        return -1;
+    const double r = 0.5, u = 15.0;
+    int hits = 0;
+    for (int k = 0; k <= 100; k++) {
+        c.t = 0.01 * k;
+        for (int i = 0; i < 4; i++)
+            c.w[i] = (u - r * (i % 2 ? -0.77 : 0.77)) / c.r;
+        vd_ctl_sensors b;
+        qc_bus(&c, &b, 0.0, 0.3);
+        b.yaw_rate = yaw_rate_on_bus;
+        memset(&c.act, 0, sizeof c.act);
+        CHECK(vd_ctl_tcs.step(self, &b, &c.act, err, sizeof err) == 0);
+        for (int i = 0; i < 4; i++)
+            hits += c.act.wheel_mode[i] != VD_CTL_DRIVER;
+        hits += c.act.engine_torque_reduction > 0.0;
+    }
+    vd_ctl_tcs.fini(self);
+    return hits;
+}
+
+TEST(ctl_tcs_turn_is_not_spin)
+{
+    int with = tcs_turn_interventions(0.5), without = tcs_turn_interventions(0.0);
+    vd_test_report("steady turn, 0.5 rad/s at 15 m/s: %d interventions with the yaw rate, %d "
+                   "without (of 101 calls)",
+                   with, without);
+    CHECK(with == 0);
+    CHECK(without > 0);
+}
