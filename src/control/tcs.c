@@ -158,12 +158,17 @@ static double tcs_engine(tcs_self *s, const double slip[4], double dt)
 }
 
 /* brake loop on wheel i against the other wheel of its axle; returns the
- * requested pressure (0: no intervention) */
+ * requested pressure (0: no intervention). The wheel must spin, against
+ * the car as well as against the other wheel: when another controller (the
+ * ESC) brakes one driven wheel, the other one is faster than it without
+ * spinning, and braking it too would turn the ESC's one-sided yaw moment
+ * into symmetric braking. */
 static double tcs_brake(tcs_self *s, int i, const double slip[4], double vref, double dt,
                         double p_max)
 {
     int j = i ^ 1;
-    double e = slip[i] - slip[j] - s->p[P_DSLIP];
+    double d = slip[i] - slip[j];
+    double e = (d < slip[i] ? d : slip[i]) - s->p[P_DSLIP];
     if (vref > s->p[P_VMAX_B])
         e = -1.0;
     s->brk_int[i] += s->p[P_KBI] * e * dt;

@@ -476,15 +476,11 @@ TEST(ctl_tcs_launch)
     }
 }
 
-/* The TCS in a steady left turn, the wheels rolling freely: at yaw rate r
- * each wheel runs at u - r y_i (y_i = +-t/2, + left), so the outer front
- * wheel is faster than the inner one by r t / u = 0.5 * 1.54 / 15 = 0.051
- * of slip, above the brake loop's 0.05 threshold. That is not spin: with
- * the yaw rate on the bus the TCS leaves every wheel to the driver and the
- * engine alone for 1 s of 10 ms calls. The same wheel speeds with the yaw
- * rate read as 0 (a TCS that does not compensate for the turn) do brake
- * the outer front wheel -- the case the compensation is there for. */
-static int tcs_turn_interventions(double yaw_rate_on_bus)
+/* The TCS called for 1 s at 10 ms on a car whose wheels turn at
+ * ground speeds v[4] [m/s] (FL, FR, RL, RR), the yaw rate on the bus
+ * yaw_rate, throttle 0.3; the number of calls and wheels it intervened on
+ * (a wheel not left to the driver, or a torque reduction). */
+static int tcs_interventions(const double v[4], double yaw_rate)
 {
     qc c;
     qc_init(&c, 15.0, &QC_DRY, &QC_DRY);
@@ -500,15 +496,14 @@ static int tcs_turn_interventions(double yaw_rate_on_bus)
     CHECK(self != NULL);
     if (!self)
         return -1;
-    const double r = 0.5, u = 15.0;
     int hits = 0;
     for (int k = 0; k <= 100; k++) {
         c.t = 0.01 * k;
         for (int i = 0; i < 4; i++)
-            c.w[i] = (u - r * (i % 2 ? -0.77 : 0.77)) / c.r;
+            c.w[i] = v[i] / c.r;
         vd_ctl_sensors b;
         qc_bus(&c, &b, 0.0, 0.3);
-        b.yaw_rate = yaw_rate_on_bus;
+        b.yaw_rate = yaw_rate;
         memset(&c.act, 0, sizeof c.act);
         CHECK(vd_ctl_tcs.step(self, &b, &c.act, err, sizeof err) == 0);
         for (int i = 0; i < 4; i++)
@@ -519,12 +514,36 @@ static int tcs_turn_interventions(double yaw_rate_on_bus)
     return hits;
 }
 
+/* In a steady left turn of 10 m radius at 8 m/s (0.8 rad/s, 6.4 m/s^2),
+ * the wheels rolling freely, each wheel runs at u - r y_i (y_i = +-t/2,
+ * + left): the outer front wheel is 0.8 * 0.77 / 8 = 0.077 above the car
+ * and 0.154 above the inner wheel, both past the brake loop's 0.05. That
+ * is not spin: with the yaw rate on the bus the TCS leaves every wheel to
+ * the driver and the engine alone; the same wheel speeds with the yaw rate
+ * read as 0 (a TCS that does not compensate for the turn) brake the outer
+ * front wheel. */
 TEST(ctl_tcs_turn_is_not_spin)
 {
-    int with = tcs_turn_interventions(0.5), without = tcs_turn_interventions(0.0);
-    vd_test_report("steady turn, 0.5 rad/s at 15 m/s: %d interventions with the yaw rate, %d "
+    const double r = 0.8, u = 8.0, y = 0.77;
+    const double v[4] = {u - r * y, u + r * y, u - r * y, u + r * y};
+    int with = tcs_interventions(v, r), without = tcs_interventions(v, 0.0);
+    vd_test_report("steady turn, 0.8 rad/s at 8 m/s: %d interventions with the yaw rate, %d "
                    "without (of 101 calls)",
                    with, without);
     CHECK(with == 0);
     CHECK(without > 0);
+}
+
+/* A driven wheel another controller brakes (the ESC: FL 10 % slower than
+ * the car) leaves the other driven wheel 0.1 faster than it, but that
+ * wheel rolls at the car's speed and does not spin: the TCS must not brake
+ * it (that would turn the ESC's one-sided moment into symmetric braking).
+ * The same 0.1 difference with FR spinning 0.1 above the car is spin. */
+TEST(ctl_tcs_braked_neighbour_is_not_spin)
+{
+    const double braked[4] = {13.5, 15.0, 15.0, 15.0}, spin[4] = {15.0, 16.5, 15.0, 15.0};
+    int b = tcs_interventions(braked, 0.0), sp = tcs_interventions(spin, 0.0);
+    vd_test_report("FL braked 10 %%: %d interventions; FR spinning 10 %%: %d", b, sp);
+    CHECK(b == 0);
+    CHECK(sp > 0);
 }
