@@ -211,6 +211,9 @@ typedef struct vd_ctl_spec {
     unsigned long given; /* bit k: the file set param[k] (the others are defaults:
                                * for abs-pi, the abs block's values) */
     int fi, line, col;   /* where the loader read it (file index; line 0: made by the program) */
+    char before[64];     /* a scenario's entry: runs just before the vehicle's controller of this
+                      * name ("": after the vehicle's whole chain) */
+    int bline, bcol;     /* where `before:` was written */
 } vd_ctl_spec;
 
 /* A `controllers:` list. given: the file had the key (an empty list means

@@ -16,6 +16,7 @@
 typedef struct ctl_in {
     char builtin[64];
     char library[1024];
+    char before[64];
     double period, budget;
 } ctl_in;
 
@@ -37,6 +38,10 @@ static const cfg_key ctl_keys[] = {
      .range = VD_R_OC(0, 10), .doc = "call period, a multiple of the step (default: every step)"},
     {.name = "budget", .kind = K_NUM, .dim = VD_DIM_TIME, .off = offsetof(ctl_in, budget),
      .range = VD_R_OC(0, 1), .doc = "CPU time allowed per call (default: none)"},
+    {.name = "before", .kind = K_STR, .off = offsetof(ctl_in, before),
+     .size = sizeof(((ctl_in *)0)->before),
+     .doc = "a scenario's entry only: run just before the vehicle's controller of this name "
+            "(e.g. a user's ESC before the car's ABS); default: after the vehicle's chain"},
     {.name = "params", .kind = K_CUSTOM, .fn = bind_nothing,
      .doc = "the controller's parameters (its declared names, units and ranges)"},
 };
@@ -217,8 +222,20 @@ static int bind_entry(cfg_binder *b, cfg_node *n, int i, const char *path, int o
     s->origin = origin;
     s->period = in.period;
     s->budget = in.budget;
-    const cfg_entry *eper = cfg_map_find(item, "period");
+    const cfg_entry *eper = cfg_map_find(item, "period"), *ebef = cfg_map_find(item, "before");
     where_of(eper ? eper->val : item, s);
+    if (ebef && origin != VD_CTL_FROM_SCENARIO) {
+        cfg_bind_error(b, ebef->key,
+                       "%s: before: places a scenario's controller in the vehicle's chain; a "
+                       "vehicle's list runs in its own order",
+                       ip);
+        return -1;
+    }
+    if (ebef) {
+        snprintf(s->before, sizeof s->before, "%s", in.before);
+        s->bline = ebef->val->line;
+        s->bcol = ebef->val->col;
+    }
     int before = b->errors;
     if (el) {
         if (bind_library(b, el->val, item, in.library, ip, s) != 0)
@@ -402,18 +419,55 @@ static void check_periods(cfg_errs *errs, const vd_ctl_list *l, double dt, const
     }
 }
 
-/* Is a controller called name in the run's chain (before the switches)? */
-static int in_chain(const vd_scenario *sc, const vd_vehicle_params *veh, const char *name)
+/* Is a controller called name in the vehicle's chain (its list, or the
+ * abs block's abs-pi)? */
+static int in_vehicle_chain(const vd_vehicle_params *veh, const char *name)
 {
-    for (int i = 0; i < sc->controllers.n; i++)
-        if (strcmp(sc->controllers.c[i].name, name) == 0)
-            return 1;
     if (!veh->controllers.given)
         return strcmp(name, "abs-pi") == 0;
     for (int i = 0; i < veh->controllers.n; i++)
         if (strcmp(veh->controllers.c[i].name, name) == 0)
             return 1;
     return 0;
+}
+
+/* Is a controller called name in the run's chain (before the switches)? */
+static int in_chain(const vd_scenario *sc, const vd_vehicle_params *veh, const char *name)
+{
+    for (int i = 0; i < sc->controllers.n; i++)
+        if (strcmp(sc->controllers.c[i].name, name) == 0)
+            return 1;
+    return in_vehicle_chain(veh, name);
+}
+
+/* The vehicle's chain as a list of names, for messages. */
+static void vehicle_chain_names(const vd_vehicle_params *veh, char *list, size_t size)
+{
+    size_t k = 0;
+    list[0] = '\0';
+    const vd_ctl_list *vl = &veh->controllers;
+    for (int j = 0; vl->given && j < vl->n && k + 80 < size; j++)
+        k += (size_t)snprintf(list + k, size - k, "%s%s", k ? ", " : "", vl->c[j].name);
+    if (!vl->given)
+        snprintf(list, size, "abs-pi of the abs block");
+    else if (k == 0)
+        snprintf(list, size, "none");
+}
+
+/* A scenario's `before: NAME` must name a controller of the vehicle's chain. */
+static void check_before(cfg_errs *errs, const vd_scenario *sc, const vd_vehicle_params *veh)
+{
+    for (int i = 0; i < sc->controllers.n; i++) {
+        const vd_ctl_spec *s = &sc->controllers.c[i];
+        if (!s->before[0] || in_vehicle_chain(veh, s->before))
+            continue;
+        char list[600];
+        vehicle_chain_names(veh, list, sizeof list);
+        cfg_errs_add(errs, s->fi, s->bline, s->bcol,
+                     "controllers[%d] (%s): before: '%s' is not a controller of the vehicle "
+                     "(its controllers: %s)",
+                     i, s->name, s->before, list);
+    }
 }
 
 static void check_switches(cfg_errs *errs, vd_scenario *sc, const vd_vehicle_params *veh)
@@ -454,6 +508,7 @@ void cfg_check_ctl(cfg_errs *errs, vd_scenario *sc, const vd_vehicle_params *veh
     check_periods(errs, &veh->controllers, dt, "vehicle.controllers");
     check_periods(errs, &sc->controllers, dt, "controllers");
     check_switches(errs, sc, veh);
+    check_before(errs, sc, veh);
     for (int k = 0; k < VD_SENS_COUNT; k++) {
         const vd_ctl_sensor_cfg *c = &sc->sensors.s[k];
         double q = c->delay / dt;

@@ -173,9 +173,26 @@ static int switched_off(const vd_scenario *sc, const vd_ctl_spec *s)
     return 0;
 }
 
+/* A scenario's controller into the chain all[0..n): just before the
+ * vehicle's controller its `before:` names (the loader checked it exists;
+ * one switched off keeps its place), else at the end. Returns n + 1. */
+static int place(vd_ctl_spec *all, int n, const vd_ctl_spec *s)
+{
+    int at = n;
+    for (int i = 0; s->before[0] && i < n; i++)
+        if (all[i].origin != VD_CTL_FROM_SCENARIO && strcmp(all[i].name, s->before) == 0) {
+            at = i;
+            break;
+        }
+    memmove(all + at + 1, all + at, (size_t)(n - at) * sizeof *all);
+    all[at] = *s;
+    return n + 1;
+}
+
 /* The run's controller chain (docs/control.md): the vehicle's (its
  * `controllers:` list, or the abs block's PI ABS as maneuver.abs says),
- * then the scenario's, less those its switches turn off. */
+ * then the scenario's (each at the end, or before the vehicle's controller
+ * its `before:` names), less those its switches turn off. */
 static vd_status make_chain(vd_ctl_chain **chain, const vd_scenario *sc,
                             const vd_vehicle_params *veh, const vd_model *m, double dt,
                             vd_error *err)
@@ -184,7 +201,7 @@ static vd_status make_chain(vd_ctl_chain **chain, const vd_scenario *sc,
     int abs_on = sc->maneuver.abs < 0 ? veh->abs.enabled : sc->maneuver.abs;
     int n = vd_ctl_vehicle_specs(veh, abs_on, all, VD_CTL_MAX_CHAIN);
     for (int i = 0; i < sc->controllers.n; i++)
-        all[n++] = sc->controllers.c[i];
+        n = place(all, n, &sc->controllers.c[i]);
     int k = 0;
     for (int i = 0; i < n; i++)
         if (!switched_off(sc, &all[i]) && k < VD_CTL_MAX_CHAIN)

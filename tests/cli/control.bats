@@ -192,3 +192,29 @@ simulation: {duration: 5 s, format: csv}'
     [[ "$stderr" == *"did you mean 'yaw_rate'?"* ]]
     [ ! -e bad ]
 }
+
+@test "a scenario's controller with before: NAME runs just before the vehicle's NAME; without it, after the chain" {
+    # suv-1600-esc's chain is [tcs, esc, abs]: a user's yaw limiter placed
+    # before the car's ABS (so the ABS, last, limits the slip of a wheel
+    # it brakes), a second controller at the end
+    printf 'base: scenarios/iso-slalom-55.yaml\nvehicle: vehicles/suv-1600-esc.yaml\nsimulation: {duration: 2 s}\ncontrollers:\n  - {builtin: yaw-limiter, period: 10 ms, before: abs}\n  - {builtin: abs-pi}\n' >s.yaml
+    run "$VDTEST" run s.yaml -o out
+    [ "$status" -le 1 ]
+    order=$(python3 -c 'import json; print(" ".join(c["name"] + "/" + c["from"] for c in json.load(open("out/summary.json"))["controllers"]))')
+    echo "chain: $order"
+    [ "$order" = "tcs/vehicle esc/vehicle yaw-limiter/scenario abs/vehicle abs-pi/scenario" ]
+}
+
+@test "before: naming no controller of the vehicle, or written in a vehicle's list: exit 2 at its line" {
+    printf 'base: scenarios/iso-slalom-55.yaml\nvehicle: vehicles/suv-1600-esc.yaml\ncontrollers:\n  - {builtin: yaw-limiter, before: abz}\n' >s.yaml
+    run --separate-stderr "$VDTEST" run s.yaml -o out
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == "s.yaml:4:36: controllers[0] (yaw-limiter): before: 'abz' is not a controller of the vehicle (its controllers: tcs, esc, abs)"* ]] || { echo "got: $stderr"; return 1; }
+    [ ! -e out ]
+    printf 'base: sedan-1600.yaml\nname: v\ncontrollers:\n  - {builtin: esc, before: abs-pi}\n  - {builtin: abs-pi}\n' >vehicles/v.yaml
+    printf 'base: scenarios/iso-slalom-55.yaml\nvehicle: vehicles/v.yaml\n' >s.yaml
+    run --separate-stderr "$VDTEST" run s.yaml -o out
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"vehicles/v.yaml:4:20: "*"before: places a scenario's controller in the vehicle's chain"* ]] || { echo "got: $stderr"; return 1; }
+    [ ! -e out ]
+}
