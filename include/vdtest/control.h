@@ -113,6 +113,16 @@ vd_status vd_ctl_chain_step(vd_ctl_chain *c, const vd_model *m, vd_vehicle_input
 int vd_ctl_chain_size(const vd_ctl_chain *c);
 const vd_ctl_spec *vd_ctl_chain_spec(const vd_ctl_chain *c, int i);
 long long vd_ctl_chain_calls(const vd_ctl_chain *c, int i); /* calls of controller i so far */
-void vd_ctl_chain_free(vd_ctl_chain *c);                    /* NULL is fine */
+/* At the end of a run that completed, before its results are committed:
+ * every controller's fini (a plug-in's inside the crash guard), once. A
+ * crash there: VD_ERR_CONTROLLER naming it, so that the run writes nothing
+ * that looks complete. vd_ctl_chain_free calls it too (its error dropped:
+ * a run that already failed reports its own). */
+vd_status vd_ctl_chain_finish(vd_ctl_chain *c, vd_error *err);
+void vd_ctl_chain_free(vd_ctl_chain *c); /* NULL is fine */
+/* 1 when a plug-in crashed (or was stopped) in this process's last run:
+ * its memory is no longer to be trusted, and a sweep's worker process
+ * exits after reporting that point (the master starts a fresh one). */
+int vd_ctl_process_poisoned(void);
 
 #endif

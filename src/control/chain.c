@@ -182,17 +182,40 @@ long long vd_ctl_chain_calls(const vd_ctl_chain *c, int i)
     return c && i >= 0 && i < c->n ? c->c[i].calls : 0;
 }
 
+vd_status vd_ctl_chain_finish(vd_ctl_chain *c, vd_error *err)
+{
+    vd_status st = VD_OK;
+    for (int i = 0; c && i < c->n; i++) {
+        ctl_inst *ci = &c->c[i];
+        vd_error ferr;
+        memset(&ferr, 0, sizeof ferr);
+        vd_status s = VD_OK;
+        if (ci->lib.handle) /* guarded; nothing after a crash (vd_ctl_poisoned) */
+            s = vd_ctl_guarded_fini(ci->def, ci->self, ci->spec.name, &ferr);
+        else if (ci->self && ci->def && ci->def->fini)
+            ci->def->fini(ci->self);
+        ci->self = NULL;
+        if (s != VD_OK && st == VD_OK) {
+            st = s;
+            *err = ferr;
+        }
+    }
+    return st;
+}
+
+int vd_ctl_process_poisoned(void)
+{
+    return vd_ctl_poisoned();
+}
+
 void vd_ctl_chain_free(vd_ctl_chain *c)
 {
     if (!c)
         return;
+    vd_error ferr;
+    vd_ctl_chain_finish(c, &ferr); /* the run's error comes first: a fini's is dropped here */
     for (int i = 0; i < c->n; i++) {
         ctl_inst *ci = &c->c[i];
-        vd_error ferr;
-        if (ci->lib.handle) /* guarded; nothing after a crash (vd_ctl_poisoned) */
-            vd_ctl_guarded_fini(ci->def, ci->self, ci->spec.name, &ferr);
-        else if (ci->self && ci->def && ci->def->fini)
-            ci->def->fini(ci->self);
         if (ci->lib.handle)
             vd_ctl_lib_close(&ci->lib);
     }

@@ -343,6 +343,9 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
      * (formatting and compression); the file's commit (final flush, fsync,
      * rename) is storage, not simulation, and is left out */
     res->cpu_time_s = vd_cpu_now() - c0;
+    st = vd_ctl_chain_finish(chain, err); /* a fini that crashes: no trace, no summary */
+    if (st != VD_OK)
+        goto cleanup;
     if (tr) {
         st = vd_trace_commit(tr, err);
         tr = NULL;

@@ -27,12 +27,17 @@
 #include <sys/prctl.h>
 #endif
 
+#include "vdtest/control.h"
 #include "vdtest/sweep.h"
 #include "vdtest/util.h"
 
 #include "tmplock.h"
 
 #define MAX_RESPAWNS 16
+/* A worker's exit status after a point in which a plug-in crashed: its
+ * memory is not to be trusted, so it stops after replying; the master
+ * replaces it without counting that against MAX_RESPAWNS. */
+#define W_RETIRED 4
 
 /* R_WRITE_FAILED: no result because a file could not be written (disk
  * full, file size limit, the directory gone): every later point would fail
@@ -44,7 +49,8 @@ typedef struct reply {
     int code;     /* R_* */
     int verdict;  /* 0 pass, 1 fail, 2 error */
     double cpu_s; /* the point's simulation CPU time */
-    char msg[232];
+    int retiring; /* the worker exits after this reply (W_RETIRED): hand it nothing */
+    char msg[228];
 } reply;
 
 typedef struct worker {
@@ -130,8 +136,13 @@ __attribute__((noreturn)) static void worker_main(const vd_sweep_exec *x, int in
                 snprintf(rep.msg, sizeof rep.msg, "%.200s", line);
             }
         }
+        rep.retiring = vd_ctl_process_poisoned(); /* a plug-in crashed in this point */
         if (vd_write_all(out_fd, &rep, sizeof rep) != 0)
             break;
+        if (rep.retiring) {
+            vd_sweep_runner_free(&r);
+            _exit(W_RETIRED); /* a fresh worker for the next one */
+        }
     }
     vd_sweep_runner_free(&r);
     _exit(0);
@@ -384,8 +395,10 @@ static void worker_gone(pool *pl, worker *k)
         k->cur = -1;
     }
     k->pid = -1;
-    if (pl->next < x->end && !got_signal && !s->write_failed && pl->respawns < MAX_RESPAWNS) {
-        pl->respawns++;
+    int retired = k->cur < 0 && WIFEXITED(status) && WEXITSTATUS(status) == W_RETIRED;
+    if (pl->next < x->end && !got_signal && !s->write_failed &&
+        (retired || pl->respawns < MAX_RESPAWNS)) {
+        pl->respawns += !retired;
         if (start_worker(x, k, pl->w, pl->nw) == 0) {
             pl->alive++;
             if (vd_write_all(k->to_fd, &pl->next, sizeof pl->next) == 0)
@@ -408,7 +421,10 @@ static void read_worker(pool *pl, worker *k)
             return;
         k->got = 0;
         count_reply(pl->s, &k->r);
-        hand_next(pl, k);
+        if (k->r.retiring)
+            k->cur = -1; /* it exits: worker_gone replaces it */
+        else
+            hand_next(pl, k);
         return;
     }
     worker_gone(pl, k);

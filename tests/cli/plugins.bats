@@ -96,6 +96,36 @@ nothing_left() {
     nothing_left out
 }
 
+@test "a crash in fini, after the last step: exit 3 naming it; nothing left" {
+    [ -z "${VDTEST_VALGRIND:-}" ] || skip "valgrind reports the deliberate invalid write"
+    # the run completed, but its controller's end crashed: its results are
+    # not committed (fini runs before the trace and summary are written)
+    scenario finicrash "{library: $PLUGINS/libfaults.so, period: 10 ms, params: {fault: 11}}"
+    run --separate-stderr "$VDTEST" run finicrash.yaml -o out
+    [ "$status" -eq 3 ]
+    [[ "$stderr" == *"controller faults: fini crashed (SIGSEGV)"* ]] || { echo "got: $stderr"; return 1; }
+    nothing_left out
+}
+
+@test "a sweep whose plug-in crashes at most points: each such point an error, none lost, a fresh worker after each" {
+    [ -z "${VDTEST_VALGRIND:-}" ] || skip "valgrind reports the deliberate invalid write"
+    # the crasher faults from t = 0.5 s: 18 points of 0.6 s crash, the two
+    # of 0.3 s do not. A worker whose plug-in crashed stops after that
+    # point (its memory is not to be trusted) and the master starts another;
+    # 18 replacements, more than the 16 the master allows for workers that
+    # die, so a retirement must not count as a death
+    scenario crash "{library: $PLUGINS/libcrash.so, period: 10 ms}"
+    d="[0.3 s"
+    for i in $(seq 18); do d="$d, 0.6 s"; done
+    printf 'name: crashes\nscenario: crash.yaml\ngrid:\n  simulation.duration: %s, 0.3 s]\n' "$d" >sw.yaml
+    run "$VDTEST" sweep sw.yaml -j 1 -o j1
+    [ "$(grep -c ',error,controller crasher: t=0.5000 s: crashed (SIGSEGV)' j1/results.csv)" -eq 18 ]
+    [ "$(grep -c ',fail,\|,pass,' j1/results.csv)" -eq 2 ]
+    [[ "$output" == *"20 points: 0 pass, 2 fail, 18 error"* ]] || { echo "got: $output"; return 1; }
+    run "$VDTEST" sweep sw.yaml -j 2 -o j2
+    cmp j1/results.csv j2/results.csv
+}
+
 @test "a call over its budget (50 ms of CPU against 1 ms): exit 3 at the first call; nothing left" {
     scenario spin "{library: $PLUGINS/libspin.so, period: 10 ms, budget: 1 ms}"
     run --separate-stderr "$VDTEST" run spin.yaml -o out

@@ -7,7 +7,7 @@
  *   5 a call that never returns          6 engine_torque_reduction = 1.5
  *   7 wheel_mode = 9                     8 integer division by zero (SIGFPE)
  *   9 unbounded recursion (stack overflow, SIGSEGV on no stack left)
- *  10 wheel_pressure[RL] = -1 Pa */
+ *  10 wheel_pressure[RL] = -1 Pa        11 fini crashes (NULL write) */
 #include <signal.h>
 #include <stdio.h>
 
@@ -79,13 +79,21 @@ static int step(void *self, const vd_ctl_sensors *in, vd_ctl_actuators *out, cha
 }
 
 static const vd_ctl_param_def params[] = {
-    {"fault", "", 0.0, 10.0, 0.0, "which fault (see the source); 0 none"},
+    {"fault", "", 0.0, 11.0, 0.0, "which fault (see the source); 0 none"},
     {"at", "s", 0.0, 1000.0, 0.0, "from this simulated time on"},
     {NULL, NULL, 0, 0, 0, NULL},
 };
 
+static void fini(void *self)
+{
+    const tp_state *s = self;
+    if (s && s->param[P_FAULT] == 11)
+        *nowhere = 1;
+    tp_fini(self);
+}
+
 static const vd_ctl_plugin def = {
-    VD_CTL_ABI_VERSION, "faults", "a chosen fault", params, init, step, tp_fini};
+    VD_CTL_ABI_VERSION, "faults", "a chosen fault", params, init, step, fini};
 
 const vd_ctl_plugin *vd_controller_entry(void);
 const vd_ctl_plugin *vd_controller_entry(void)
