@@ -237,6 +237,24 @@ static vd_status step_once(vd_model *m, vd_man_run *mr, vd_ctl_chain *chain, lon
 
 /* One simulation of sc; traced: write the trace and course opt asks for;
  * scratch reaches the maneuver's hooks (a procedure's). */
+/* A run that completed: the controllers' fini first (one that crashes
+ * leaves nothing written: *tr stays for the caller to abort), then the
+ * trace and the course committed. */
+static vd_status commit_run(vd_ctl_chain *chain, vd_trace **tr, vd_man_run *mr,
+                            const char *course_path, vd_error *err)
+{
+    vd_status st = vd_ctl_chain_finish(chain, err);
+    if (st != VD_OK)
+        return st;
+    if (*tr) {
+        st = vd_trace_commit(*tr, err);
+        *tr = NULL;
+        if (st != VD_OK)
+            return st;
+    }
+    return course_path ? vd_man_run_write_course(mr, course_path, err) : VD_OK;
+}
+
 static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
                           const vd_run_options *opt, int traced, void *scratch, vd_result *res,
                           vd_error *err)
@@ -343,17 +361,7 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
      * (formatting and compression); the file's commit (final flush, fsync,
      * rename) is storage, not simulation, and is left out */
     res->cpu_time_s = vd_cpu_now() - c0;
-    st = vd_ctl_chain_finish(chain, err); /* a fini that crashes: no trace, no summary */
-    if (st != VD_OK)
-        goto cleanup;
-    if (tr) {
-        st = vd_trace_commit(tr, err);
-        tr = NULL;
-        if (st != VD_OK)
-            goto cleanup;
-    }
-    if (course_path)
-        st = vd_man_run_write_course(mr, course_path, err);
+    st = commit_run(chain, &tr, mr, course_path, err);
 cleanup:
     if (tr)
         vd_trace_abort(tr);
