@@ -17,10 +17,12 @@
 #define VDTEST_SWEEP_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "vdtest/config.h"
 #include "vdtest/sim.h"
 #include "vdtest/status.h"
+#include "vdtest/yaml.h"
 
 #define VD_SWEEP_MAX_AXES 32
 #define VD_SWEEP_MAX_POINTS 1000000LL /* ids print as 6 digits: points/NNNNNN.json */
@@ -32,6 +34,7 @@ typedef struct vd_sweep_axis {
     char **values;             /* --set values as text ("0.67", "45 km/h") */
     int dim;                   /* the product dimension (a zip group's axes share one) */
     int line, col;             /* the axis' key in the sweep file */
+    int values_osc;            /* its values (first_/last_ positions) are in sw->osc_path */
     int first_line, first_col; /* where its first value is written */
     int last_line, last_col;   /* ... and its last (the `to` of a range) */
 } vd_sweep_axis;
@@ -47,6 +50,8 @@ typedef struct vd_sweep {
     int n_dims;
     int dim_len[VD_SWEEP_MAX_AXES]; /* values per dimension, slowest first */
     long long n_points;             /* product of dim_len */
+    char *osc_path;                 /* `openscenario.file` resolved, NULL: none */
+    char *note;                     /* what of the .xosc is not used, NULL: nothing */
 } vd_sweep;
 
 /* Parse sweep text (path for messages and to resolve the scenario). Every
@@ -82,6 +87,65 @@ void vd_sweep_shard_range(long long n_points, int index, int count, long long *f
  * and a trailing point dropped, "-0" -> "0" ("0.95", "45", "-1.5"). Returns
  * the length, or -1 when it does not fit. */
 int vd_sweep_format_number(char *buf, size_t n, double v, int decimals);
+
+/* ---- OpenSCENARIO parameter value distributions (osc.c, rng.c) ---------------- */
+
+/* One distributed parameter of an OpenSCENARIO 1.1-1.3
+ * ParameterValueDistribution file: its values as --set text, in id order
+ * along its dimension. */
+typedef struct vd_osc_param {
+    char *name;                /* parameterName / parameterRef */
+    int line, col;             /* the element that names it */
+    int dim;                   /* its dimension (a value set's parameters, or the
+                                * stochastic runs', share one) */
+    int n;                     /* values along the dimension */
+    char **values;             /* as written (sets), printed from the range
+                                * (DistributionRange), drawn (stochastic) */
+    int first_line, first_col; /* where its first value is written */
+    int last_line, last_col;   /* ... and its last */
+} vd_osc_param;
+
+typedef struct vd_osc {
+    char *path;
+    int stochastic;   /* a Stochastic distribution (else Deterministic) */
+    long long n_runs; /* numberOfTestRuns */
+    uint64_t seed;    /* randomSeed (0 when not given) */
+    int has_seed;
+    int n_params;
+    vd_osc_param params[VD_SWEEP_MAX_AXES]; /* in document order */
+    int n_dims;
+    int dim_len[VD_SWEEP_MAX_AXES]; /* slowest first, in document order */
+    long long n_points;
+    int rev_minor;       /* FileHeader revMinor (revMajor is 1) */
+    int header_line;     /* the FileHeader */
+    char *scenario_file; /* ScenarioFile filepath as written, NULL: none */
+    int scenario_line;
+} vd_osc;
+
+/* Parse the text of a .xosc (path for messages) into *o; every problem is
+ * an error "PATH:LINE:COL: message" in errs under file index fi. 0, or -1
+ * with *o empty. */
+int vd_osc_parse(const char *data, size_t len, const char *path, vd_osc *o, cfg_errs *errs,
+                 int fi);
+/* Read (at most 16 MiB) and parse the file: VD_OK, VD_ERR_INPUT (errs). */
+vd_status vd_osc_load(const char *path, vd_osc *o, vd_errlist *errs);
+void vd_osc_free(vd_osc *o);
+
+/* The stochastic distributions' generator: xoshiro256** seeded by
+ * splitmix64, a uniform in [0, 1) from the top 53 bits, a standard normal
+ * by the polar method with vd_sweep_log: the same numbers on every machine
+ * with IEEE 754 doubles (rng.c). */
+typedef struct vd_sweep_rng {
+    uint64_t s[4];
+} vd_sweep_rng;
+
+uint64_t vd_sweep_splitmix64(uint64_t *state);
+void vd_sweep_rng_seed(vd_sweep_rng *r, uint64_t seed);
+uint64_t vd_sweep_rng_next(vd_sweep_rng *r);
+double vd_sweep_rng_uniform(vd_sweep_rng *r);
+double vd_sweep_rng_normal(vd_sweep_rng *r);
+/* ln x (finite x > 0) with + - * / only, within 2 ulp of the exact value. */
+double vd_sweep_log(double x);
 
 /* ---- the sweep's identity (manifest.c) --------------------------------------- */
 

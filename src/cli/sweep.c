@@ -270,6 +270,8 @@ static int load_sweep(sweep_ctx *c)
         vd_print_errors(c->errs);
         return st == VD_ERR_INTERNAL ? VD_EXIT_INTERNAL : VD_EXIT_USAGE;
     }
+    if (c->sw.note) /* what of an OpenSCENARIO file is not used, once */
+        fprintf(stderr, "vdtest sweep: note: %s\n", c->sw.note);
     if (vd_config_load(c->sw.scenario, a->sets.ov, a->sets.n, c->sc, c->veh, c->errs) != VD_OK) {
         const char *vals[VD_SWEEP_MAX_AXES];
         vd_override ov[VD_MAX_SETS + VD_SWEEP_MAX_AXES];

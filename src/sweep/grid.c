@@ -21,11 +21,16 @@
 #include "vdtest/io.h"
 #include "vdtest/sweep.h"
 #include "vdtest/util.h"
+#include "internal.h"
 
 typedef struct gload {
     cfg_errs errs;
     int fi;
     vd_sweep *sw;
+    char *osc_scenario; /* the .xosc's ScenarioFile resolved, for the note */
+    int osc_scenario_line;
+    int osc_header_line;
+    int osc_stochastic;
 } gload;
 
 static void gerr(gload *L, const cfg_node *n, const char *fmt, ...)
@@ -47,7 +52,9 @@ static char *xstrdup(gload *L, const char *s)
     return d;
 }
 
-static const char *const top_keys[] = {"name", "description", "scenario", "grid", "zip"};
+static const char *const top_keys[] = {"name", "description", "scenario",
+                                       "grid", "zip",         "openscenario"};
+static const char *const osc_keys[] = {"file", "map"};
 static const char *const range_keys[] = {"from", "to", "step", "count"};
 
 static void unknown_key(gload *L, const cfg_node *key, const char *where,
@@ -78,15 +85,9 @@ static int text_scalar(gload *L, const cfg_node *n, const char *where, const cha
 
 /* ---- numbers of a range -------------------------------------------------------- */
 
-/* A number with an optional unit: "0.55", "45 km/h", "1e-3", "-2.5deg". */
-typedef struct rnum {
-    double v;
-    int decimals;  /* digits after the point minus the exponent (>= 0) */
-    char unit[48]; /* the suffix as written, "" without one */
-    int space;     /* a blank between the number and the unit */
-} rnum;
+typedef sweep_rnum rnum;
 
-static int scan_number(const char *s, rnum *r)
+int sweep_scan_number(const char *s, sweep_rnum *r)
 {
     const char *p = s;
     if (*p == '+' || *p == '-')
@@ -160,7 +161,7 @@ static int read_rnum(gload *L, const cfg_node *n, const char *where, rnum *r)
         gerr(L, n, "%s: expected a number, found %s (write numbers without quotes)", where, what);
         return -1;
     }
-    if (scan_number(n->text, r) != 0) {
+    if (sweep_scan_number(n->text, r) != 0) {
         gerr(L, n, "%s: expected a number (a unit allowed, e.g. 45 km/h), found %s", where, what);
         return -1;
     }
@@ -194,6 +195,21 @@ int vd_sweep_format_number(char *buf, size_t n, double v, int decimals)
         k = 1;
     }
     return k;
+}
+
+long long sweep_step_count(double k)
+{
+    return (long long)floor(k + 1e-9 * (k > 1 ? k : 1)) + 1;
+}
+
+int sweep_step_text(char *buf, size_t n, double from, double inc, long long i, int decimals,
+                    const char *unit, int space)
+{
+    char num[400];
+    if (vd_sweep_format_number(num, sizeof num, from + (double)i * inc, decimals) < 0)
+        return -1;
+    int k = snprintf(buf, n, "%s%s%s", num, space && unit[0] ? " " : "", unit);
+    return k < 0 || (size_t)k >= n ? -1 : k;
 }
 
 /* Does the spacing have a representation with d decimals (to 3e-14 of
@@ -306,7 +322,7 @@ static int range_by_step(gload *L, const vd_sweep_axis *a, const cfg_node *node,
     }
     /* inclusive: the last value is the last from + i*step not beyond to
      * (1e-9 absorbs the rounding of (to-from)/step) */
-    rs->count = (long long)floor(k + 1e-9 * (k > 1 ? k : 1)) + 1;
+    rs->count = sweep_step_count(k);
     rs->inc = step.v;
     rs->decimals = from->decimals > step.decimals ? from->decimals : step.decimals;
     return 0;
@@ -613,6 +629,216 @@ static void read_zip(gload *L, const cfg_node *seq)
     }
 }
 
+/* ---- openscenario: {file, map}: the points of a .xosc distribution ---------------- */
+
+/* A map entry's value: a --set path. */
+static int osc_path_value(gload *L, const cfg_node *v, const char *param, const char **path)
+{
+    char w[200];
+    snprintf(w, sizeof w, "openscenario.map.%.100s", param);
+    if (text_scalar(L, v, w, path) != 0)
+        return -1;
+    if (strchr(*path, '=') || strchr(*path, ' ')) {
+        gerr(L, v,
+             "%s: '%.80s' is not a parameter path (names joined by '.', e.g. "
+             "vehicle.cg_height)",
+             w, *path);
+        return -1;
+    }
+    for (int i = 0; i < L->sw->n_axes; i++)
+        if (strcmp(L->sw->axes[i].path, *path) == 0) {
+            gerr(L, v, "%.120s is swept twice (first at line %d)", *path, L->sw->axes[i].line);
+            return -1;
+        }
+    return 0;
+}
+
+/* The map's entries against the file's parameters: mapped[k] is the value
+ * node of parameter k. 0, or -1 after errors (an entry naming no parameter,
+ * a parameter without an entry, at the parameter's element). */
+static int osc_match(gload *L, const vd_osc *o, const cfg_node *map, int fi,
+                     const cfg_node **mapped)
+{
+    int bad = 0;
+    for (int i = 0; i < map->n; i++) {
+        const cfg_entry *e = &map->e[i];
+        if (e->dup)
+            continue;
+        int k = -1;
+        for (int j = 0; j < o->n_params && e->key->kind == CFG_SCALAR; j++)
+            if (strcmp(o->params[j].name, e->key->text) == 0)
+                k = j;
+        if (k < 0) {
+            const char *names[VD_SWEEP_MAX_AXES];
+            char list[900];
+            for (int j = 0; j < o->n_params; j++)
+                names[j] = o->params[j].name;
+            cfg_list_names(names, o->n_params, list, sizeof list);
+            gerr(L, e->key,
+                 "openscenario.map: '%.80s' names no parameter of %s (it distributes %s)",
+                 e->key->kind == CFG_SCALAR ? e->key->text : "?", o->path, list);
+            bad = 1;
+            continue;
+        }
+        const char *path;
+        if (osc_path_value(L, e->val, o->params[k].name, &path) != 0)
+            bad = 1;
+        else
+            mapped[k] = e->val;
+    }
+    for (int k = 0; k < o->n_params; k++)
+        if (!mapped[k] && !bad) {
+            const vd_osc_param *p = &o->params[k];
+            cfg_errs_add(&L->errs, fi, p->line, p->col,
+                         "parameter '%.80s' is not mapped to a --set path: add '%.80s: PATH' to "
+                         "openscenario.map in %s",
+                         p->name, p->name, L->sw->path);
+            bad = 1;
+        }
+    if (!bad && L->sw->n_axes + o->n_params > VD_SWEEP_MAX_AXES) {
+        gerr(L, map, "more than %d axes", VD_SWEEP_MAX_AXES);
+        bad = 1;
+    }
+    return bad ? -1 : 0;
+}
+
+/* The file's parameters as axes (their values moved from o), its
+ * dimensions after those read so far. */
+static void osc_bind(gload *L, vd_osc *o, const cfg_node *map, int fi)
+{
+    vd_sweep *sw = L->sw;
+    const cfg_node *mapped[VD_SWEEP_MAX_AXES] = {0};
+    if (osc_match(L, o, map, fi, mapped) != 0)
+        return;
+    int dim0 = sw->n_dims;
+    for (int k = 0; k < o->n_params; k++) {
+        vd_osc_param *p = &o->params[k];
+        vd_sweep_axis *a = add_axis(L, mapped[k]->text);
+        if (!a)
+            return;
+        a->values = p->values;
+        a->n = p->n;
+        p->values = NULL;
+        p->n = 0;
+        a->dim = dim0 + p->dim;
+        a->line = mapped[k]->line;
+        a->col = mapped[k]->col;
+        a->values_osc = 1;
+        a->first_line = p->first_line;
+        a->first_col = p->first_col;
+        a->last_line = p->last_line;
+        a->last_col = p->last_col;
+    }
+    for (int d = 0; d < o->n_dims; d++) {
+        sw->dim_len[sw->n_dims++] = o->dim_len[d];
+        if (grow_points(L, map, o->dim_len[d]) != 0)
+            return;
+    }
+    L->osc_header_line = o->header_line;
+    L->osc_stochastic = o->stochastic;
+    if (o->scenario_file) {
+        char res[4096];
+        if (cfg_path_resolve(o->path, o->scenario_file, 0, res, sizeof res) == 0)
+            L->osc_scenario = xstrdup(L, res);
+        L->osc_scenario_line = o->scenario_line;
+    }
+    sw->osc_path = xstrdup(L, o->path);
+}
+
+/* The file's keys: file and map, both required. */
+static int osc_keys_of(gload *L, const cfg_node *val, const cfg_node **file, const cfg_node **map)
+{
+    int bad = 0;
+    for (int i = 0; i < val->n; i++) {
+        const cfg_entry *e = &val->e[i];
+        if (e->dup)
+            continue;
+        if (cfg_scalar_is(e->key, "file"))
+            *file = e->val;
+        else if (cfg_scalar_is(e->key, "map"))
+            *map = e->val;
+        else {
+            unknown_key(L, e->key, "openscenario", osc_keys, 2);
+            bad = 1;
+        }
+    }
+    if (bad)
+        return -1;
+    if (!*file)
+        gerr(L, val, "openscenario: missing key 'file' (the .xosc, relative to the sweep file)");
+    if (!*map)
+        gerr(L, val,
+             "openscenario: missing key 'map' (OpenSCENARIO parameter names to --set paths)");
+    if (*map && ((*map)->kind != CFG_MAP || (*map)->n == 0)) {
+        char what[96];
+        cfg_node_describe(*map, what, sizeof what);
+        gerr(L, *map,
+             "openscenario.map: expected a mapping of OpenSCENARIO parameter names to --set "
+             "paths ({CgHeight: vehicle.cg_height}), found %s",
+             what);
+        return -1;
+    }
+    return *file && *map ? 0 : -1;
+}
+
+/* openscenario: {file: X.xosc, map: {Param: --set path, ...}} */
+static void read_osc(gload *L, const cfg_node *key, const cfg_node *val)
+{
+    if (!val || val->kind != CFG_MAP) {
+        char what[96];
+        cfg_node_describe(val, what, sizeof what);
+        gerr(L, val ? val : key,
+             "openscenario: expected a mapping {file: X.xosc, map: {Param: path, ...}}, found %s",
+             what);
+        return;
+    }
+    const cfg_node *file = NULL, *map = NULL;
+    const char *t;
+    if (osc_keys_of(L, val, &file, &map) != 0 || text_scalar(L, file, "openscenario.file", &t))
+        return;
+    char res[4096];
+    if (cfg_path_resolve(L->sw->path, t, 0, res, sizeof res) != 0) {
+        gerr(L, file, "openscenario.file: path too long");
+        return;
+    }
+    vd_file f;
+    vd_read_result r = vd_read_file(res, (size_t)16 * 1024 * 1024, &f);
+    if (r != VD_READ_OK) {
+        gerr(L, file, "openscenario.file: %s %s: %s",
+             r == VD_READ_OPEN ? "cannot open" : "cannot read", res,
+             r == VD_READ_TOO_LARGE ? "larger than 16 MiB" : strerror(f.err_no));
+        return;
+    }
+    int fi = cfg_errs_file(&L->errs, res, 1);
+    vd_osc o;
+    int rc = vd_osc_parse(f.data, f.len, res, &o, &L->errs, fi);
+    free(f.data);
+    if (rc == 0)
+        osc_bind(L, &o, map, fi);
+    vd_osc_free(&o);
+}
+
+/* What of the .xosc defines no points: one note. */
+static void osc_note(gload *L)
+{
+    vd_sweep *sw = L->sw;
+    char a[4096], b[4096], note[3000], other[1200] = "";
+    int same = 0;
+    if (L->osc_scenario && sw->scenario)
+        same = strcmp(L->osc_scenario, sw->scenario) == 0 ||
+               (realpath(L->osc_scenario, a) && realpath(sw->scenario, b) && strcmp(a, b) == 0);
+    if (L->osc_scenario && !same)
+        snprintf(other, sizeof other, "; its ScenarioFile (line %d) names %.1000s instead",
+                 L->osc_scenario_line, L->osc_scenario);
+    snprintf(note, sizeof note,
+             "%.1000s: the FileHeader (line %d; only its version is read)%s %s not used: the "
+             "points are the %s distribution's, the base scenario is the sweep file's (%.1000s)%s",
+             sw->osc_path, L->osc_header_line, L->osc_scenario ? " and the ScenarioFile" : "",
+             L->osc_scenario ? "are" : "is", L->osc_stochastic ? "Stochastic" : "Deterministic",
+             sw->scenario ? sw->scenario : "none", other);
+    sw->note = xstrdup(L, note);
+}
+
 void vd_sweep_free(vd_sweep *sw)
 {
     if (!sw)
@@ -626,6 +852,8 @@ void vd_sweep_free(vd_sweep *sw)
     free(sw->path);
     free(sw->name);
     free(sw->scenario);
+    free(sw->osc_path);
+    free(sw->note);
     memset(sw, 0, sizeof *sw);
 }
 
@@ -695,8 +923,11 @@ vd_status vd_sweep_parse(const char *text, size_t len, const char *path, vd_swee
                 } else if (cfg_scalar_is(e->key, "zip")) {
                     have_axes_key = 1;
                     read_zip(&L, e->val);
+                } else if (cfg_scalar_is(e->key, "openscenario")) {
+                    have_axes_key = 1;
+                    read_osc(&L, e->key, e->val);
                 } else {
-                    unknown_key(&L, e->key, "the sweep file", top_keys, 5);
+                    unknown_key(&L, e->key, "the sweep file", top_keys, 6);
                     unknown = 1;
                 }
             }
@@ -709,12 +940,16 @@ vd_status vd_sweep_parse(const char *text, size_t len, const char *path, vd_swee
                      "missing key 'scenario' (the base scenario, a path relative to "
                      "the sweep file)");
             if (!have_axes_key && !unknown)
-                gerr(&L, root, "missing key 'grid' (or 'zip'): nothing to sweep");
+                gerr(&L, root,
+                     "missing key 'grid' (or 'zip', or 'openscenario'): nothing to sweep");
             if (have_axes_key && sw->n_axes == 0 && L.errs.n == 0)
                 gerr(&L, root, "no axes: grid and zip are empty");
         }
     }
     cfg_tree_free(&tree);
+    if (L.errs.n == 0 && sw->osc_path)
+        osc_note(&L);
+    free(L.osc_scenario);
     if (L.errs.n > 0 || L.errs.oom || L.errs.dropped) {
         int oom = L.errs.oom && L.errs.n == 0;
         cfg_errs_export(&L.errs, errs);

@@ -73,9 +73,9 @@ static void remap(const vd_sweep *sw, const vd_error *e, int last, int n_probes,
             const char *which = n_probes == 1 ? "the value"
                                 : last        ? "the last value"
                                               : "the first value";
-            add_errf(out, sw->path, last ? ax->last_line : ax->first_line,
-                     last ? ax->last_col : ax->first_col, "%s=%.200s (%s of the axis): %s",
-                     ax->path, v, which, e->msg);
+            add_errf(out, ax->values_osc ? sw->osc_path : sw->path,
+                     last ? ax->last_line : ax->first_line, last ? ax->last_col : ax->first_col,
+                     "%s=%.200s (%s of the axis): %s", ax->path, v, which, e->msg);
             return;
         }
         add_err(out, e); /* an extra --set of the command line */
