@@ -659,7 +659,7 @@ static int osc_path_value(gload *L, const cfg_node *v, const char *param, const 
 static int osc_match(gload *L, const vd_osc *o, const cfg_node *map, int fi,
                      const cfg_node **mapped)
 {
-    int bad = 0;
+    int bad = 0, named[VD_SWEEP_MAX_AXES] = {0};
     for (int i = 0; i < map->n; i++) {
         const cfg_entry *e = &map->e[i];
         if (e->dup)
@@ -681,13 +681,14 @@ static int osc_match(gload *L, const vd_osc *o, const cfg_node *map, int fi,
             continue;
         }
         const char *path;
+        named[k] = 1;
         if (osc_path_value(L, e->val, o->params[k].name, &path) != 0)
             bad = 1;
         else
             mapped[k] = e->val;
     }
     for (int k = 0; k < o->n_params; k++)
-        if (!mapped[k] && !bad) {
+        if (!mapped[k] && !named[k]) {
             const vd_osc_param *p = &o->params[k];
             cfg_errs_add(&L->errs, fi, p->line, p->col,
                          "parameter '%.80s' is not mapped to a --set path: add '%.80s: PATH' to "
@@ -863,6 +864,7 @@ vd_status vd_sweep_parse(const char *text, size_t len, const char *path, vd_swee
     memset(sw, 0, sizeof *sw);
     memset(errs, 0, sizeof *errs);
     gload L;
+    memset(&L, 0, sizeof L);
     cfg_errs_init(&L.errs);
     L.fi = cfg_errs_file(&L.errs, path, 0);
     L.sw = sw;

@@ -109,23 +109,47 @@ static int is_name_char(char c)
            c == '_' || c == '-' || c == '.' || c == ':';
 }
 
-/* The offset of "<NAME" of element n: on its line (libxml2's), else on an
- * earlier one (a start tag over several lines); (size_t)-1 when not found. */
+/* The next node after n in document order, NULL at the end. */
+static const xmlNode *doc_next(const xmlNode *n)
+{
+    if (n->children && n->type == XML_ELEMENT_NODE)
+        return n->children;
+    for (; n; n = n->parent) {
+        if (n->next)
+            return n->next;
+        if (!n->parent || n->parent->type != XML_ELEMENT_NODE)
+            return NULL;
+    }
+    return NULL;
+}
+
+/* The offset of "<NAME" of element n; (size_t)-1 when not found. libxml2
+ * gives the line where the start tag ends: the '<' is the last "<NAME" up
+ * to that line's end but for the elements of that name that follow n and
+ * end on the same line (several on one line), on that line or before (a
+ * start tag over several lines). */
 static size_t tag_offset(const oload *L, const xmlNode *n)
 {
     long line = xmlGetLineNo(n);
     size_t nl = strlen((const char *)n->name);
     if (line < 1 || line > L->n_lines)
         return (size_t)-1;
-    for (long l = line; l >= 1 && l > line - 200; l--) {
-        size_t a = L->line_off[l - 1], b = l < L->n_lines ? L->line_off[l] : L->len;
-        for (size_t i = b; i-- > a;) {
-            if (L->text[i] != '<' || i + 1 + nl > L->len)
-                continue;
-            if (memcmp(L->text + i + 1, n->name, nl) == 0 &&
-                (i + 1 + nl == L->len || !is_name_char(L->text[i + 1 + nl])))
-                return i;
-        }
+    int skip = 0;
+    for (const xmlNode *f = doc_next(n); f; f = doc_next(f)) {
+        if (f->type != XML_ELEMENT_NODE)
+            continue;
+        if (xmlGetLineNo(f) != line)
+            break;
+        skip += strcmp((const char *)f->name, (const char *)n->name) == 0;
+    }
+    size_t b = line < L->n_lines ? L->line_off[line] : L->len;
+    size_t a = line > 200 ? L->line_off[line - 200] : 0;
+    for (size_t i = b; i-- > a;) {
+        if (L->text[i] != '<' || i + 1 + nl > L->len)
+            continue;
+        if (memcmp(L->text + i + 1, n->name, nl) == 0 &&
+            (i + 1 + nl == L->len || !is_name_char(L->text[i + 1 + nl])) && skip-- == 0)
+            return i;
     }
     return (size_t)-1;
 }
@@ -505,8 +529,9 @@ static void read_single(oload *L, const xmlNode *n)
     if (after(L, n, c))
         oerr(L, after(L, n, c), NULL, "<%s> takes one distribution", ename(n));
     if (is(c, "UserDefinedDistribution")) {
-        oerr(L, c, NULL, "<UserDefinedDistribution>: not supported (its content is another "
-                         "tool's; write a DistributionSet)");
+        oerr(L, c, NULL,
+             "<UserDefinedDistribution>: not supported (its content is another "
+             "tool's; write a DistributionSet)");
         return;
     }
     if (!is(c, "DistributionSet") && !is(c, "DistributionRange")) {
@@ -577,7 +602,8 @@ static int read_valueset(oload *L, const xmlNode *s, int first0, int is_first, i
     }
     for (int i = first0; i < o->n_params && !bad; i++)
         if (!got[i - first0]) {
-            oerr(L, s, NULL, "<ParameterValueSet> assigns no value to '%.80s' (the first set does)",
+            oerr(L, s, NULL,
+                 "<ParameterValueSet> assigns no value to '%.80s' (the first set does)",
                  o->params[i].name);
             bad = 1;
         }
@@ -793,8 +819,8 @@ static void read_sdist(oload *L, const xmlNode *n)
     vd_osc_param *p = new_param(L, n, "parameterName", 0);
     xmlNode *c = first_el(L, n);
     if (!c) {
-        oerr(L, n, NULL, "<StochasticDistribution>: no distribution (%s, %s, %s or %s)", kinds[0],
-             kinds[1], kinds[2], kinds[3]);
+        oerr(L, n, NULL, "<StochasticDistribution>: no distribution (%s, %s, %s or %s)",
+             kinds[0], kinds[1], kinds[2], kinds[3]);
         return;
     }
     if (after(L, n, c))
@@ -809,8 +835,8 @@ static void read_sdist(oload *L, const xmlNode *n)
             oerr(L, c, NULL, "<%s>: not supported (vdtest draws %s, %s, %s and %s)", ename(c),
                  kinds[0], kinds[1], kinds[2], kinds[3]);
         else
-            unexpected(L, c, "<StochasticDistribution> (where a distribution is expected)", kinds,
-                       4);
+            unexpected(L, c, "<StochasticDistribution> (where a distribution is expected)",
+                       kinds, 4);
         return;
     }
     if (!p)
@@ -835,8 +861,9 @@ static int read_runs(oload *L, const xmlNode *n)
     if (num_attr(L, n, "numberOfTestRuns", 1, &r) != 0) {
         bad = 1;
     } else if (!(r.v >= 1 && r.v <= (double)VD_SWEEP_MAX_POINTS && r.v == floor(r.v))) {
-        oerr(L, n, "numberOfTestRuns", "<Stochastic> numberOfTestRuns=%g: expected a whole "
-                                       "number from 1 to %lld",
+        oerr(L, n, "numberOfTestRuns",
+             "<Stochastic> numberOfTestRuns=%g: expected a whole "
+             "number from 1 to %lld",
              r.v, VD_SWEEP_MAX_POINTS);
         bad = 1;
     } else {
@@ -847,8 +874,9 @@ static int read_runs(oload *L, const xmlNode *n)
     if (num_attr(L, n, "randomSeed", 1, &r) != 0)
         return -1;
     if (!(r.v >= 0 && r.v <= 9007199254740992.0 && r.v == floor(r.v))) {
-        oerr(L, n, "randomSeed", "<Stochastic> randomSeed=%g: expected a whole number from 0 to "
-                                 "2^53",
+        oerr(L, n, "randomSeed",
+             "<Stochastic> randomSeed=%g: expected a whole number from 0 to "
+             "2^53",
              r.v);
         return -1;
     }
@@ -1018,11 +1046,11 @@ static void read_pvd(oload *L, const xmlNode *n)
 static void read_root(oload *L, const xmlNode *root)
 {
     static const char *const kids[] = {"FileHeader", "ParameterValueDistribution"};
-    static const char *const scenario[] = {"Storyboard", "Entities", "RoadNetwork",
-                                           "ParameterDeclarations", "CatalogLocations", "Catalog"};
+    static const char *const scenario[] = {"Storyboard",       "Entities",
+                                           "RoadNetwork",      "ParameterDeclarations",
+                                           "CatalogLocations", "Catalog"};
     if (!is(root, "OpenSCENARIO")) {
-        oerr(L, root, NULL, "the root element is <%.80s>: not an OpenSCENARIO file",
-             ename(root));
+        oerr(L, root, NULL, "the root element is <%.80s>: not an OpenSCENARIO file", ename(root));
         return;
     }
     const xmlNode *hdr = NULL, *pvd = NULL;
