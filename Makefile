@@ -341,7 +341,7 @@ INST_FILES   = $(INSTALL_BIN):bin:755 docs/vdtest.1:share/man/man1:644 \
 	$(patsubst %,%:share/vdtest/vehicles:644,$(wildcard vehicles/*.yaml)) \
 	$(patsubst %,%:share/vdtest/tires:644,$(wildcard tires/*.tir)) \
 	$(patsubst %,%:share/vdtest/scenarios:644,$(wildcard scenarios/*.yaml)) \
-	$(patsubst %,%:share/vdtest/scenarios/sweeps:644,$(wildcard scenarios/sweeps/*.yaml)) \
+	$(patsubst %,%:share/vdtest/scenarios/sweeps:644,$(wildcard scenarios/sweeps/*.yaml scenarios/sweeps/*.xosc)) \
 	include/vdtest/controller.h:include/vdtest:644 \
 	$(patsubst %,%:share/vdtest/examples/controllers/yaw-limiter:644,$(EXAMPLE_FILES)) \
 	README.md:share/doc/vdtest:644 \

@@ -31,6 +31,7 @@ typedef struct gload {
     int osc_scenario_line;
     int osc_header_line;
     int osc_stochastic;
+    int osc_no_seed; /* stochastic without a randomSeed: seed 0 */
 } gload;
 
 static void gerr(gload *L, const cfg_node *n, const char *fmt, ...)
@@ -638,11 +639,11 @@ static int osc_path_value(gload *L, const cfg_node *v, const char *param, const 
     snprintf(w, sizeof w, "openscenario.map.%.100s", param);
     if (text_scalar(L, v, w, path) != 0)
         return -1;
-    if (strchr(*path, '=') || strchr(*path, ' ')) {
+    if (strchr(*path, '=') || strchr(*path, ' ') || strlen(*path) > 200) {
         gerr(L, v,
-             "%s: '%.80s' is not a parameter path (names joined by '.', e.g. "
+             "%s: '%.80s%s' is not a parameter path (names joined by '.', e.g. "
              "vehicle.cg_height)",
-             w, *path);
+             w, *path, strlen(*path) > 80 ? "..." : "");
         return -1;
     }
     for (int i = 0; i < L->sw->n_axes; i++)
@@ -694,6 +695,8 @@ static int osc_match(gload *L, const vd_osc *o, const cfg_node *map, int fi,
                          "parameter '%.80s' is not mapped to a --set path: add '%.80s: PATH' to "
                          "openscenario.map in %s",
                          p->name, p->name, L->sw->path);
+            gerr(L, map, "openscenario.map: no entry for '%.80s' (a parameter of %s, line %d)",
+                 p->name, o->path, p->line);
             bad = 1;
         }
     if (!bad && L->sw->n_axes + o->n_params > VD_SWEEP_MAX_AXES) {
@@ -737,6 +740,7 @@ static void osc_bind(gload *L, vd_osc *o, const cfg_node *map, int fi)
     }
     L->osc_header_line = o->header_line;
     L->osc_stochastic = o->stochastic;
+    L->osc_no_seed = o->stochastic && !o->has_seed;
     if (o->scenario_file) {
         char res[4096];
         if (cfg_path_resolve(o->path, o->scenario_file, 0, res, sizeof res) == 0)
@@ -823,7 +827,7 @@ static void read_osc(gload *L, const cfg_node *key, const cfg_node *val)
 static void osc_note(gload *L)
 {
     vd_sweep *sw = L->sw;
-    char a[4096], b[4096], note[3000], other[1200] = "";
+    char a[4096], b[4096], note[3200], other[1200] = "";
     int same = 0;
     if (L->osc_scenario && sw->scenario)
         same = strcmp(L->osc_scenario, sw->scenario) == 0 ||
@@ -831,12 +835,14 @@ static void osc_note(gload *L)
     if (L->osc_scenario && !same)
         snprintf(other, sizeof other, "; its ScenarioFile (line %d) names %.1000s instead",
                  L->osc_scenario_line, L->osc_scenario);
-    snprintf(note, sizeof note,
-             "%.1000s: the FileHeader (line %d; only its version is read)%s %s not used: the "
-             "points are the %s distribution's, the base scenario is the sweep file's (%.1000s)%s",
-             sw->osc_path, L->osc_header_line, L->osc_scenario ? " and the ScenarioFile" : "",
-             L->osc_scenario ? "are" : "is", L->osc_stochastic ? "Stochastic" : "Deterministic",
-             sw->scenario ? sw->scenario : "none", other);
+    snprintf(
+        note, sizeof note,
+        "%.1000s: the FileHeader (line %d; only its version is read)%s %s not used: the "
+        "points are the %s distribution's, the base scenario is the sweep file's (%.1000s)%s%s",
+        sw->osc_path, L->osc_header_line, L->osc_scenario ? " and the ScenarioFile" : "",
+        L->osc_scenario ? "are" : "is", L->osc_stochastic ? "Stochastic" : "Deterministic",
+        sw->scenario ? sw->scenario : "none", other,
+        L->osc_no_seed ? "; it gives no randomSeed: the points are drawn with seed 0" : "");
     sw->note = xstrdup(L, note);
 }
 

@@ -1497,6 +1497,32 @@ static void copy_tires(const char *src)
     free(to);
 }
 
+/* The files the sweeps of scenarios/sweeps/ read besides YAML (OpenSCENARIO
+ * distributions, *.xosc): copied as they are, not mutated. */
+static void copy_sweep_inputs(const char *src)
+{
+    char *dir = xasprintf("%s/scenarios/sweeps", src);
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    while (d && (e = readdir(d))) {
+        size_t l = strlen(e->d_name), len;
+        if (l <= 5 || strcmp(e->d_name + l - 5, ".xosc") != 0)
+            continue;
+        char *from = xasprintf("%s/%s", dir, e->d_name),
+             *dst = xasprintf("%s/tree/scenarios/sweeps/%s", scratch, e->d_name);
+        char *data = read_all(from, &len);
+        if (!data)
+            die("cannot read %s", from);
+        write_all(dst, data, len);
+        free(data);
+        free(from);
+        free(dst);
+    }
+    if (d)
+        closedir(d);
+    free(dir);
+}
+
 /* The scratch tree with copies of the shipped files; the originals must
  * validate, or every verdict below means nothing. */
 static void make_tree(const char *src)
@@ -1517,6 +1543,7 @@ static void make_tree(const char *src)
     add_files(src, "vehicles", K_VEHICLE);
     add_files(src, "scenarios", K_SCENARIO);
     add_files(src, "scenarios/sweeps", K_SWEEP);
+    copy_sweep_inputs(src);
     copy_tires(src);
     int have[N_KINDS] = {0};
     for (int i = 0; i < n_files; i++) {

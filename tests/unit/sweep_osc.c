@@ -15,13 +15,13 @@
 #include "../test.h"
 #include "vdtest/sweep.h"
 
-#define XOSC_HEAD                                                                      \
-    "<?xml version=\"1.0\"?>\n"                                                       \
-    "<OpenSCENARIO>\n"                                                                \
+#define XOSC_HEAD                                                                               \
+    "<?xml version=\"1.0\"?>\n"                                                                 \
+    "<OpenSCENARIO>\n"                                                                          \
     "  <FileHeader revMajor=\"1\" revMinor=\"3\" date=\"d\" description=\"t\" author=\"a\"/>\n" \
     "  <ParameterValueDistribution>\n"
-#define XOSC_TAIL                                                                      \
-    "  </ParameterValueDistribution>\n"                                                \
+#define XOSC_TAIL                       \
+    "  </ParameterValueDistribution>\n" \
     "</OpenSCENARIO>\n"
 
 /* Parse text as "/tmp/x/d.xosc"; errors into *e (exported). */
@@ -46,18 +46,18 @@ static int has_error(const vd_errlist *e, int line, int col, const char *frag)
     return 0;
 }
 
-#define EXPECT_OSC_ERROR(body, ln_, cl_, frag)                                          \
-    do {                                                                                 \
-        vd_osc o_;                                                                       \
-        vd_errlist *e_ = calloc(1, sizeof *e_);                                          \
-        CHECK(osc_parse(XOSC_HEAD body XOSC_TAIL, &o_, e_) == -1);                       \
-        if (!has_error(e_, ln_, cl_, frag)) {                                           \
-            vd_test_fail(__FILE__, __LINE__, "no error %d:%d '%s'", ln_, cl_, frag);    \
-            for (int i_ = 0; i_ < e_->n; i_++)                                           \
+#define EXPECT_OSC_ERROR(body, ln_, cl_, frag)                                               \
+    do {                                                                                     \
+        vd_osc o_;                                                                           \
+        vd_errlist *e_ = calloc(1, sizeof *e_);                                              \
+        CHECK(osc_parse(XOSC_HEAD body XOSC_TAIL, &o_, e_) == -1);                           \
+        if (!has_error(e_, ln_, cl_, frag)) {                                                \
+            vd_test_fail(__FILE__, __LINE__, "no error %d:%d '%s'", ln_, cl_, frag);         \
+            for (int i_ = 0; i_ < e_->n; i_++)                                               \
                 printf("    got %d:%d: %s\n", e_->e[i_].line, e_->e[i_].col, e_->e[i_].msg); \
-        }                                                                                \
-        CHECK(o_.n_params == 0 && o_.path == NULL);                                      \
-        free(e_);                                                                        \
+        }                                                                                    \
+        CHECK(o_.n_params == 0 && o_.path == NULL);                                          \
+        free(e_);                                                                            \
     } while (0)
 
 TEST(sweep_osc_generator_known_values)
@@ -359,15 +359,16 @@ TEST(sweep_osc_errors_at_their_position)
                      "</DeterministicSingleParameterDistribution>\n"
                      "    </Deterministic>\n",
                      7, 49, "distributed twice (first at line 6)");
-    EXPECT_OSC_ERROR("    <Deterministic><DeterministicMultiParameterDistribution>"
-                     "<ValueSetDistribution>\n"
-                     "      <ParameterValueSet><ParameterAssignment parameterRef=\"A\" value=\"1\"/>"
-                     "<ParameterAssignment parameterRef=\"B\" value=\"1\"/></ParameterValueSet>\n"
-                     "      <ParameterValueSet><ParameterAssignment parameterRef=\"A\" value=\"2\"/>"
-                     "</ParameterValueSet>\n"
-                     "    </ValueSetDistribution></DeterministicMultiParameterDistribution>"
-                     "</Deterministic>\n",
-                     7, 7, "assigns no value to 'B'");
+    EXPECT_OSC_ERROR(
+        "    <Deterministic><DeterministicMultiParameterDistribution>"
+        "<ValueSetDistribution>\n"
+        "      <ParameterValueSet><ParameterAssignment parameterRef=\"A\" value=\"1\"/>"
+        "<ParameterAssignment parameterRef=\"B\" value=\"1\"/></ParameterValueSet>\n"
+        "      <ParameterValueSet><ParameterAssignment parameterRef=\"A\" value=\"2\"/>"
+        "</ParameterValueSet>\n"
+        "    </ValueSetDistribution></DeterministicMultiParameterDistribution>"
+        "</Deterministic>\n",
+        7, 7, "assigns no value to 'B'");
     /* an unknown attribute, a version without distributions, a scenario file */
     EXPECT_OSC_ERROR("    <Stochastic numberOfTestRuns=\"3\" randomseed=\"1\">\n"
                      "      <StochasticDistribution parameterName=\"P\">\n"
@@ -388,7 +389,8 @@ TEST(sweep_osc_errors_at_their_position)
     CHECK(has_error(e, 3, 3, "this is a scenario or a catalog"));
     CHECK(has_error(e, 1, 1, "holds no <ParameterValueDistribution>"));
     /* not well-formed: libxml2's message at its line and column */
-    CHECK(osc_parse("<OpenSCENARIO>\n  <FileHeader revMajor=\"1\" revMinor=\"2\">\n", &o, e) == -1);
+    CHECK(osc_parse("<OpenSCENARIO>\n  <FileHeader revMajor=\"1\" revMinor=\"2\">\n", &o, e) ==
+          -1);
     CHECK(e->n == 1 && e->e[0].line == 3 && strstr(e->e[0].msg, "not well-formed XML"));
     free(e);
 }
