@@ -9,6 +9,8 @@
  * its values are the --set options of one run.
  *
  *   grid.c      sweep file -> axes and values; ids -> values; shards
+ *   osc.c       an OpenSCENARIO ParameterValueDistribution (.xosc) -> axes
+ *   rng.c       the seeded generator of its stochastic distributions
  *   inputs.c    up-front validation of every axis against the base scenario
  *   manifest.c  the sweep's identity (and its hash), manifest.json
  *   point.c     running one point in-process, the point files, results.csv

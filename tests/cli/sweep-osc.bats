@@ -112,11 +112,14 @@ EOF
 
 @test "a stochastic distribution: the same seed gives the same points in two runs, on -j 1 and -j 2, and sharded + merged" {
     f="$SRC/scenarios/sweeps/mass-cg-stochastic.yaml"
-    "$VDTEST" sweep "$f" -o a -j 1 2>/dev/null
-    "$VDTEST" sweep "$f" -o b -j 2 2>/dev/null
+    # the first 5 s of the slalom (the first two cones): enough for every
+    # point's KPIs to depend on its mass and CG height, a fifth of the time
+    short="--set simulation.duration=5s"
+    "$VDTEST" sweep "$f" -o a -j 1 $short 2>/dev/null
+    "$VDTEST" sweep "$f" -o b -j 2 $short 2>/dev/null
     cmp a/results.csv b/results.csv
-    "$VDTEST" sweep "$f" -o s1 --shard 1/2 -j 1 2>/dev/null
-    "$VDTEST" sweep "$f" -o s2 --shard 2/2 -j 2 2>/dev/null
+    "$VDTEST" sweep "$f" -o s1 --shard 1/2 -j 1 $short 2>/dev/null
+    "$VDTEST" sweep "$f" -o s2 --shard 2/2 -j 2 $short 2>/dev/null
     "$VDTEST" merge s1 s2 -o m 2>/dev/null
     cmp a/results.csv m/results.csv
     # 20 points, all distinct, inside their ranges (mass cut to 1450-1750 kg)
@@ -132,7 +135,7 @@ assert all(0.60 <= x < 0.85 for x in h), h
 assert len(set(m)) == 20 and len(set(h)) == 20
 EOF
     # the points are in manifest.json's identity: the resumed sweep agrees
-    "$VDTEST" sweep "$f" -o a --resume 2>/dev/null
+    "$VDTEST" sweep "$f" -o a --resume $short 2>/dev/null
     cmp a/results.csv b/results.csv
 }
 
@@ -184,44 +187,68 @@ print("ok")
 EOF
 }
 
-@test "bad .xosc: no distribution, an unknown element, a non-numeric value, stepWidth <= 0, variance < 0, no numberOfTestRuns: FILE:LINE:COL, exit 2, nothing written" {
+@test "bad .xosc: no distribution (a ParameterValueDistribution without one, a file without a ParameterValueDistribution)" {
     osc_sweep o.yaml d.xosc '{H: vehicle.cg_height}'
     xosc d.xosc '    <ScenarioFile filepath="x.xosc"/>'
     bad_input o.yaml "d.xosc:4:3: " "holds no distribution"
-    rm d.xosc
     printf '<?xml version="1.0"?>\n<OpenSCENARIO>\n  <FileHeader revMajor="1" revMinor="2"/>\n</OpenSCENARIO>\n' >d.xosc
     bad_input o.yaml "d.xosc:2:1: " "holds no <ParameterValueDistribution>: no distribution"
+}
+
+@test "bad .xosc: an unknown element where a distribution is expected" {
+    osc_sweep o.yaml d.xosc '{H: vehicle.cg_height}'
     xosc d.xosc '    <Deterministic>
       <DeterministicSingleParameterDistribution parameterName="H">
         <DistributionRnage stepWidth="0.1"><Range lowerLimit="0.5" upperLimit="0.7"/></DistributionRnage>
       </DeterministicSingleParameterDistribution>
     </Deterministic>'
     bad_input o.yaml "d.xosc:7:9: " "unknown element <DistributionRnage> in <DeterministicSingleParameterDistribution> (did you mean <DistributionRange>?)"
+}
+
+@test "bad .xosc: a non-numeric value" {
+    osc_sweep o.yaml d.xosc '{H: vehicle.cg_height}'
     xosc d.xosc '    <Deterministic>
       <DeterministicSingleParameterDistribution parameterName="H">
         <DistributionRange stepWidth="0.1"><Range lowerLimit="0.5" upperLimit="seven"/></DistributionRange>
       </DeterministicSingleParameterDistribution>
     </Deterministic>'
     bad_input o.yaml "d.xosc:7:68: " 'upperLimit="seven": expected a number'
+}
+
+@test "bad .xosc: stepWidth <= 0" {
+    osc_sweep o.yaml d.xosc '{H: vehicle.cg_height}'
     xosc d.xosc '    <Deterministic>
       <DeterministicSingleParameterDistribution parameterName="H">
         <DistributionRange stepWidth="0"><Range lowerLimit="0.5" upperLimit="0.7"/></DistributionRange>
       </DeterministicSingleParameterDistribution>
     </Deterministic>'
     bad_input o.yaml "d.xosc:7:28: " "stepWidth=0: must be > 0"
+    sed -i 's/stepWidth="0"/stepWidth="-0.1"/' d.xosc
+    bad_input o.yaml "d.xosc:7:28: " "stepWidth=-0.1: must be > 0"
+}
+
+@test "bad .xosc: a variance < 0" {
+    osc_sweep o.yaml d.xosc '{H: vehicle.cg_height}'
     xosc d.xosc '    <Stochastic numberOfTestRuns="4" randomSeed="1">
       <StochasticDistribution parameterName="H">
         <NormalDistribution expectedValue="0.6" variance="-0.01"/>
       </StochasticDistribution>
     </Stochastic>'
     bad_input o.yaml "d.xosc:7:49: " "variance=-0.01: must be >= 0"
+}
+
+@test "bad .xosc: numberOfTestRuns missing" {
+    osc_sweep o.yaml d.xosc '{H: vehicle.cg_height}'
     xosc d.xosc '    <Stochastic randomSeed="1">
       <StochasticDistribution parameterName="H">
         <UniformDistribution><Range lowerLimit="0.5" upperLimit="0.7"/></UniformDistribution>
       </StochasticDistribution>
     </Stochastic>'
     bad_input o.yaml "d.xosc:5:5: " "<Stochastic>: missing attribute 'numberOfTestRuns'"
-    # not well-formed: libxml2's message at its line
+}
+
+@test "bad .xosc: not well-formed XML (truncated): libxml2's message at its line" {
+    osc_sweep o.yaml d.xosc '{H: vehicle.cg_height}'
     printf '<OpenSCENARIO>\n  <FileHeader revMajor="1" revMinor="2">\n' >d.xosc
     bad_input o.yaml "d.xosc:3:" "not well-formed XML"
 }
