@@ -827,7 +827,7 @@ static void read_osc(gload *L, const cfg_node *key, const cfg_node *val)
 static void osc_note(gload *L)
 {
     vd_sweep *sw = L->sw;
-    char a[4096], b[4096], note[3200], other[1200] = "";
+    char a[4096], b[4096], note[4096], other[1200] = "";
     int same = 0;
     if (L->osc_scenario && sw->scenario)
         same = strcmp(L->osc_scenario, sw->scenario) == 0 ||
