@@ -215,8 +215,11 @@ static xmlNode *next_el(oload *L, const xmlNode *parent, xmlNode *c)
         if (c->type == XML_TEXT_NODE || c->type == XML_CDATA_SECTION_NODE) {
             for (const xmlChar *p = c->content; p && *p; p++)
                 if (*p != ' ' && *p != '\t' && *p != '\n' && *p != '\r') {
-                    oerr(L, parent, NULL, "<%s> holds text ('%.40s'); it takes only elements",
-                         ename(parent), (const char *)p);
+                    int k = 0; /* the text up to its line's end, at most 40 bytes */
+                    while (k < 40 && p[k] && p[k] != '\n' && p[k] != '\r')
+                        k++;
+                    oerr(L, parent, NULL, "<%s> holds text ('%.*s'); it takes only elements",
+                         ename(parent), k, (const char *)p);
                     break;
                 }
         }
