@@ -139,10 +139,10 @@ EOF
     cmp a/results.csv b/results.csv
 }
 
-@test "stochastic points equal an independent implementation of xoshiro256** / splitmix64 (uniform and weighted set)" {
+@test "stochastic points equal an independent implementation of xoshiro256** / splitmix64 (uniform, weighted set, truncated normal, histogram)" {
     xosc s.xosc '    <Stochastic numberOfTestRuns="6" randomSeed="2026">
       <StochasticDistribution parameterName="Speed">
-        <UniformDistribution><Range lowerLimit="60" upperLimit="90"/></UniformDistribution>
+        <UniformDistribution><Range lowerLimit="15" upperLimit="25"/></UniformDistribution>
       </StochasticDistribution>
       <StochasticDistribution parameterName="Mu">
         <ProbabilityDistributionSet>
@@ -150,11 +150,22 @@ EOF
           <Element value="wet" weight="1"/>
         </ProbabilityDistributionSet>
       </StochasticDistribution>
+      <StochasticDistribution parameterName="Mass">
+        <NormalDistribution expectedValue="1600" variance="10000">
+          <Range lowerLimit="1550" upperLimit="1700"/>
+        </NormalDistribution>
+      </StochasticDistribution>
+      <StochasticDistribution parameterName="Cg">
+        <Histogram>
+          <HistogramBin weight="1"><Range lowerLimit="0.5" upperLimit="0.55"/></HistogramBin>
+          <HistogramBin weight="2"><Range lowerLimit="0.55" upperLimit="0.6"/></HistogramBin>
+        </Histogram>
+      </StochasticDistribution>
     </Stochastic>'
-    osc_sweep o.yaml s.xosc '{Speed: maneuver.initial_speed, Mu: road.mu}'
+    osc_sweep o.yaml s.xosc '{Speed: maneuver.initial_speed, Mu: road.mu, Mass: vehicle.mass, Cg: vehicle.cg_height}'
     "$VDTEST" sweep o.yaml -o o -j 2 2>/dev/null
     python3 - o/results.csv <<'EOF'
-import csv, sys
+import csv, math, sys
 M = (1 << 64) - 1
 def splitmix(state):
     state = (state + 0x9E3779B97F4A7C15) & M
@@ -176,13 +187,30 @@ def nxt():
     return out
 def uni():
     return (nxt() >> 11) * 2.0 ** -53
+def normal():                           # Marsaglia's polar method, one of the pair
+    while True:
+        u, v = 2 * uni() - 1, 2 * uni() - 1
+        q = u * u + v * v
+        if 0 < q < 1:
+            return u * math.sqrt(-2 * math.log(q) / q)
 rows = list(csv.DictReader(open(sys.argv[1])))
 assert len(rows) == 6
 for r in rows:
-    speed = 60 + uni() * (90 - 60)       # per run, the parameters in file order
+    speed = 15 + uni() * (25 - 15)       # m/s (SI); per run, the parameters in file order
     mu = "dry" if uni() * 4 < 3 else "wet"
+    while True:                          # truncated to its Range by rejection
+        mass = 1600 + 100 * normal()
+        if 1550 <= mass <= 1700:
+            break
+    w = uni() * 3
+    lo, hi = (0.5, 0.55) if w < 1 else (0.55, 0.6)
+    cg = lo + uni() * (hi - lo)
     assert float(r["maneuver.initial_speed"]) == speed, (r["maneuver.initial_speed"], speed)
     assert r["road.mu"] == mu, (r["road.mu"], mu)
+    # Python's log is libm's, vdtest's its own: within 2 ulp of each other,
+    # so the masses agree to 1e-13 relative (the uniforms exactly)
+    assert abs(float(r["vehicle.mass"]) - mass) <= 1e-13 * mass, (r["vehicle.mass"], mass)
+    assert float(r["vehicle.cg_height"]) == cg, (r["vehicle.cg_height"], cg)
 print("ok")
 EOF
 }
