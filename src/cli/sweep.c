@@ -30,7 +30,9 @@ static const char sweep_usage[] =
     "                    [--set PATH=VALUE]...\n"
     "\n"
     "Run a base scenario over a grid of parameter values (a sweep file: see the\n"
-    "README, \"Parameter sweeps\"). Each point runs in one of N worker processes;\n"
+    "README, \"Parameter sweeps\"; its grid may come from an OpenSCENARIO\n"
+    "ParameterValueDistribution, openscenario: {file: X.xosc, map: {...}}: see\n"
+    "docs/sweeps.md). Each point runs in one of N worker processes;\n"
     "its result goes to DIR/points/NNNNNN.json. When every point has a result,\n"
     "DIR/results.csv holds one row per point: point, the swept values (an axis\n"
     "written with units also in SI: PATH[UNIT]), verdict, reason and every KPI.\n"
@@ -270,6 +272,8 @@ static int load_sweep(sweep_ctx *c)
         vd_print_errors(c->errs);
         return st == VD_ERR_INTERNAL ? VD_EXIT_INTERNAL : VD_EXIT_USAGE;
     }
+    if (c->sw.note) /* what of an OpenSCENARIO file is not used, once */
+        fprintf(stderr, "vdtest sweep: note: %s\n", c->sw.note);
     if (vd_config_load(c->sw.scenario, a->sets.ov, a->sets.n, c->sc, c->veh, c->errs) != VD_OK) {
         const char *vals[VD_SWEEP_MAX_AXES];
         vd_override ov[VD_MAX_SETS + VD_SWEEP_MAX_AXES];
