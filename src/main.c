@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "vdtest/road.h"
 #include "vdtest/version.h"
 
 static const struct command {
@@ -107,6 +108,7 @@ int main(int argc, char **argv)
         return VD_EXIT_USAGE;
     }
     int rc = c->fn(argc - 1, argv + 1);
+    vd_odr_release_all(); /* the OpenDRIVE roads the scenarios loaded */
     /* what went to stdout (reports, lists of files) must have arrived */
     int bad = ferror(stdout), e = 0;
     if (fflush(stdout) != 0) {

@@ -6,6 +6,8 @@
 #ifndef VDTEST_ROAD_H
 #define VDTEST_ROAD_H
 
+#include <stddef.h>
+
 #include "vdtest/status.h"
 
 /* ---- the road as a scenario describes it (YAML road.*) ---------------- */
@@ -47,6 +49,12 @@ typedef struct vd_bump {
     double height;  /* [m] */
 } vd_bump;
 
+/* An OpenDRIVE road (src/road/odr.c): the chosen lane's centre as a chain
+ * of segments, the profiles, the lane edges and materials. Loaded once,
+ * immutable, shared by every copy of the scenario (sweeps copy it by
+ * value) and freed by vd_odr_release_all at the end of the process. */
+typedef struct vd_road_ext vd_road_ext;
+
 typedef struct vd_road_params {
     double mu; /* friction everywhere outside zones [-] */
     int n_zones;
@@ -67,6 +75,15 @@ typedef struct vd_road_params {
      * are no straight continuations, and stations wrap modulo the lap
      * length. YAML: road.closed: true */
     int closed;
+    /* OpenDRIVE (YAML road.opendrive, road.road, road.lane): the file
+     * (resolved against the scenario), the road id ("" = the file's only
+     * road), the lane id (+ left, - right of the reference line). When ext
+     * is set it replaces centerline, start, grade, crossfall, half_width
+     * and friction_zones (the loader refuses those next to opendrive). */
+    char opendrive[1024];
+    char odr_road[256];
+    int odr_lane;
+    const vd_road_ext *ext;
 } vd_road_params;
 
 /* ---- the road as evaluated ------------------------------------------------ */
@@ -96,17 +113,26 @@ typedef struct vd_road_knot {
 
 typedef struct vd_road {
     const vd_road_params *p;
-    int n;                          /* segments */
-    double s0[VD_MAX_SEGMENTS + 1]; /* station at each segment start (s0[n] = total length) */
-    double x0[VD_MAX_SEGMENTS + 1]; /* pose at each segment start */
-    double y0[VD_MAX_SEGMENTS + 1];
-    double h0[VD_MAX_SEGMENTS + 1]; /* heading [rad] */
+    int n;      /* segments */
+    double *s0; /* [n + 1] station at each segment start (s0[n] = total length) */
+    double *x0; /* [n + 1] pose at each segment start */
+    double *y0;
+    double *h0; /* heading [rad] */
     /* derived at init (see road.c) */
-    vd_road_seg seg[VD_MAX_SEGMENTS + 1];
+    vd_road_seg *seg;                 /* [n + 1] */
     double clear_before, clear_after; /* clear of the straight continuations [m] */
     int flat;                         /* no grade, crossfall or bumps: z = 0, normal +Z */
     int nknots;
-    vd_road_knot knot[VD_ROAD_MAX_KNOTS];
+    vd_road_knot *knot;
+    /* the storage: a YAML road (at most VD_MAX_SEGMENTS segments) uses the
+     * buffers below, a longer one (OpenDRIVE) heap arrays (heap = 1) that
+     * vd_road_free releases. The pointers point into the struct: a vd_road
+     * is never copied. */
+    int heap;
+    double b_s0[VD_MAX_SEGMENTS + 1], b_x0[VD_MAX_SEGMENTS + 1];
+    double b_y0[VD_MAX_SEGMENTS + 1], b_h0[VD_MAX_SEGMENTS + 1];
+    vd_road_seg b_seg[VD_MAX_SEGMENTS + 1];
+    vd_road_knot b_knot[VD_ROAD_MAX_KNOTS];
     int closed; /* a closed course (p->closed and at least one segment) */
     double lap; /* closed: the lap length s0[n] [m]; else 0 */
 } vd_road;
@@ -114,8 +140,18 @@ typedef struct vd_road {
 /* Precompute the segment start poses (exact: Fresnel-type integrals by
  * quadrature to well below a millimetre). p may be NULL: a flat straight
  * road along +X from the origin, mu 1. p must outlive r (r->p points to
- * it). No allocation; a few ms at most (64 segments, all knots used). */
-void vd_road_init(vd_road *r, const vd_road_params *p);
+ * it). A YAML road: no allocation, a few ms at most (64 segments, all
+ * knots used). An OpenDRIVE road (p->ext): its segments come from the
+ * loaded road and the arrays are allocated (VD_ERR_INTERNAL when memory
+ * runs out: r is then the flat straight road); call vd_road_free. */
+vd_status vd_road_init(vd_road *r, const vd_road_params *p);
+void vd_road_free(vd_road *r);
+
+/* The road edges at station s: offsets (+ left) beyond which the car is
+ * off the road. YAML: +-half_width; OpenDRIVE: the outer edges of the
+ * outermost drivable lanes on each side, relative to the driven lane's
+ * centre. */
+void vd_road_edges(const vd_road *r, double s, double *left, double *right);
 
 /* Track system -> inertial: the point at station s, offset off (+ left),
  * the centre line's heading and curvature at s. Before s = 0 and after the
@@ -141,5 +177,24 @@ double vd_road_unwrap(const vd_road *r, double s, double near);
  * track coordinates found on the way. hint as for vd_road_project. */
 void vd_road_query(const vd_road *r, double x, double y, int *hint, double *h, double n[3],
                    double *mu, double *s, double *off);
+
+/* ---- OpenDRIVE (src/road/odr.c, odr_geom.c, odr_ext.c) -------------------- */
+/* Road `road` ("": the file's only road), lane `lane` (0: the reference
+ * line) of the .xodr `name` (data: its bytes, NULL: read the file), loaded
+ * once per process (a second call answers from the cache). VD_OK, or the
+ * error in err: at FILE:LINE:COL of the .xodr, or with file NULL when the
+ * road is not in the file (the caller reports it at its own key). note: one
+ * summary line per kind of thing left unused ("" when none), only on the
+ * first load. */
+vd_status vd_odr_load(const char *name, const char *data, size_t len, const char *road, int lane,
+                      const vd_road_ext **out, vd_error *err, char *note, size_t nnote);
+/* free every loaded road and libxml2's globals (at the end of the process) */
+void vd_odr_release_all(void);
+/* at lane station s: elevation [m], superelevation [rad], the lane's width
+ * (lane 0: the drivable width, edge to edge) [m] */
+void vd_road_ext_profile(const vd_road_ext *e, double s, double *z, double *superelevation,
+                         double *width);
+/* the reference line's station at lane station s */
+double vd_road_ext_ref_station(const vd_road_ext *e, double s);
 
 #endif

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "cfg.h"
+#include "vdtest/config.h"
 #include "vdtest/util.h"
 #include "vdtest/road.h"
 #include "vdtest/sim.h"
@@ -951,6 +952,29 @@ static const cfg_key road_start_keys[] = {
 };
 static const cfg_table t_road_start = TABLE(road_start_keys);
 
+/* road.opendrive: the .xodr, resolved against the file that names it
+ * (loaded by check_opendrive once the road and lane keys are bound) */
+static void bind_opendrive(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
+                           const char *path)
+{
+    (void)k;
+    vd_road_params *r = base;
+    const char *s = cfg_get_text(b, n, path, sizeof r->opendrive);
+    if (!s)
+        return;
+    if (cfg_scalar_is_null(n) || s[0] == '\0') {
+        cfg_bind_error(b, n, "%s: expected the path of an OpenDRIVE (.xodr) file", path);
+        return;
+    }
+    const char *from = n->fi >= 0 && n->fi < b->errs->nfiles ? b->errs->files[n->fi].name
+                       : b->scenario_path                    ? b->scenario_path
+                                                             : "";
+    if (cfg_path_resolve(from, s, n->ov >= 0, r->opendrive, sizeof r->opendrive) != 0) {
+        cfg_bind_error(b, n, "%s: path too long", path);
+        r->opendrive[0] = '\0';
+    }
+}
+
 static const cfg_key road_keys[] = {
     DMU(RP, mu,
         "friction outside the zones: a value in (0, 3] or dry (1.0), wet (0.7), snow (0.3), icy (0.1)"),
@@ -982,6 +1006,22 @@ static const cfg_key road_keys[] = {
      .off = offsetof(RP, closed),
      .doc =
          "the centre line is a lap (it must end where it starts, with the same heading); stations wrap"},
+    {.name = "opendrive",
+     .kind = K_CUSTOM,
+     .fn = bind_opendrive,
+     .doc = "an OpenDRIVE 1.4-1.8 file (.xodr) whose road replaces centerline, start, grade, "
+            "crossfall, half_width and friction_zones (docs/model.md, OpenDRIVE roads)"},
+    {.name = "road",
+     .kind = K_STR,
+     .off = offsetof(RP, odr_road),
+     .size = sizeof(((RP *)0)->odr_road),
+     .doc = "with opendrive: the road's id (default: the file's only road)"},
+    {.name = "lane",
+     .kind = K_INT,
+     .off = offsetof(RP, odr_lane),
+     .range = VD_R_CC(-100, 100),
+     .doc = "with opendrive: the lane whose centre the driver follows (+ left, - right of the "
+            "reference line; 0 the reference line itself)"},
 };
 static const cfg_table t_road = TABLE(road_keys);
 
@@ -1021,7 +1061,61 @@ static void check_closed_road(cfg_binder *b, const cfg_node *root, const vd_scen
                        "start and turns %.9g deg in all (expected the start point within 1 mm "
                        "and a whole, non-zero number of turns within 1e-6 rad)",
                        gap, turn * 180.0 / VD_PI);
+    vd_road_free(r);
     free(r);
+}
+
+/* road.opendrive: load the road (once per process: vd_odr_load's cache);
+ * its errors at the .xodr's FILE:LINE:COL, a missing road at road.road */
+static void check_opendrive(cfg_binder *b, const cfg_node *root, vd_scenario *sc)
+{
+    vd_road_params *rp = &sc->road;
+    const cfg_entry *er = cfg_map_find(root, "road");
+    const cfg_node *rm = er && er->val->kind == CFG_MAP ? er->val : NULL;
+    const cfg_entry *eo = rm ? cfg_map_find(rm, "opendrive") : NULL;
+    if (!eo || !rp->opendrive[0])
+        return;
+    static const char *const replaced[] = {"centerline", "start",      "grade",
+                                           "crossfall",  "half_width", "friction_zones",
+                                           "bumps",      "closed",     NULL};
+    for (int i = 0; replaced[i]; i++) {
+        const cfg_entry *x = cfg_map_find(rm, replaced[i]);
+        if (x)
+            cfg_bind_error(b, x->key,
+                           "road.%s: the OpenDRIVE road (road.opendrive) gives the road; "
+                           "road.%s cannot go with it",
+                           replaced[i], replaced[i]);
+    }
+    const char *data = NULL;
+    size_t len = 0;
+    if (strncmp(rp->opendrive, "embedded:", 9) == 0 &&
+        vd_embedded_find(rp->opendrive + 9, &data, &len) != 0) {
+        cfg_bind_error(b, eo->val, "road.opendrive: cannot read '%s': no such built-in file",
+                       rp->opendrive);
+        return;
+    }
+    vd_error err;
+    char note[1400];
+    memset(&err, 0, sizeof err);
+    vd_status st = vd_odr_load(rp->opendrive, data, len, rp->odr_road, rp->odr_lane, &rp->ext,
+                               &err, note, sizeof note);
+    if (note[0])
+        fprintf(stderr, "vdtest: note: %s\n", note);
+    if (st == VD_OK)
+        return;
+    const cfg_entry *ek = cfg_map_find(rm, "road");
+    if (err.file[0] == '\0') { /* the road is not in the file */
+        cfg_bind_error(b, ek ? ek->val : eo->val, "road.road: %s", err.msg);
+        return;
+    }
+    if (st == VD_ERR_IO) {
+        cfg_bind_error(b, eo->val, "road.opendrive: %s (resolved to %s)", err.msg, rp->opendrive);
+        return;
+    }
+    int rank = eo->val->fi >= 0 ? b->errs->files[eo->val->fi].rank : 0;
+    int fi = cfg_errs_file(b->errs, err.file, rank);
+    cfg_errs_add(b->errs, fi, err.line, err.col, "%s", err.msg);
+    b->errors++;
 }
 
 static void set_format(void *f, int v)
@@ -1256,6 +1350,7 @@ void cfg_bind_scenario(cfg_binder *b, cfg_node *root, vd_scenario *sc)
     if (root->kind != CFG_MAP)
         return;
     check_closed_road(b, root, sc);
+    check_opendrive(b, root, sc);
     const vd_maneuver_def *md =
         (const vd_maneuver_def *)(const void *)cfg_binder_chosen(b, &vd_maneuver_select);
     if (md) {

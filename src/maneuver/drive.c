@@ -121,7 +121,9 @@ int vd_course_run_observe(const vd_man_ctx *x, const vd_course_params *cp, vd_co
         if (v < cr->min_speed)
             cr->min_speed = v;
     }
-    if (fabs(r) > x->sc->road.half_width) {
+    double el, er;
+    vd_road_edges(x->m->road, s, &el, &er);
+    if (r > el || r < er) {
         cr->off_road = 1;
         cr->off_time = m->s.t;
         return 1;

@@ -23,6 +23,7 @@ void vd_scenario_defaults(vd_scenario *s)
     s->sensors.seed = 1; /* docs/control.md: the default noise seed */
     s->road.mu = 1.0;
     s->road.half_width = 1e4; /* no road edge unless the scenario gives one */
+    s->road.odr_lane = -1;    /* OpenDRIVE: the first lane right of the reference line */
     s->external.start = 0.0;
     s->external.end = 1e30;
     s->simulation.dt = 1e-3;

@@ -44,9 +44,11 @@
  * T z_s / (1 - kappa r) + N z_r and the normal normalise(-grad z, 1). */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "vdtest/road.h"
+#include "odr.h"
 #include "vdtest/util.h"
 #include "vdtest/vmath.h"
 
@@ -613,11 +615,11 @@ static void curve_piece(piece *q, double xa, double ya, double xb, double yb, do
  * On a closed course the pieces are taken in lap order around p (position
  * j holds piece (base + j) mod np, p in the middle), so a window may reach
  * across the lap joint. */
-static void init_clearance(piece *pc, int np, int closed)
+static void init_clearance(piece *pc, int np, int closed, double *work)
 {
     static const int MAXW = 64;
+    double *dist = work, *pre = work + np, *suf = work + 2 * np; /* 3 np */
     for (int p = 0; p < np; p++) {
-        double dist[MAX_PIECES], pre[MAX_PIECES], suf[MAX_PIECES];
         int base = closed ? p - np / 2 : 0;
 #define AT(j) (&pc[((base) + (j) + np) % np])
         for (int j = 0; j < np; j++) {
@@ -713,14 +715,12 @@ static double turning(double k0, double dk, double ua, double ub)
 
 /* The segments as evaluated: kind, curvature, and the pieces each arc or
  * clothoid wants (want[i]; wsum their sum, ncurved how many). The count. */
-static int plan_segments(vd_road *r, const vd_road_params *p, double *want, double *wsum,
-                         int *ncurved)
+static int plan_segments(vd_road *r, const vd_road_segment *segs, int np, double *want,
+                         double *wsum, int *ncurved)
 {
-    int np = p ? p->n_segments : 0;
-    np = np < 0 ? 0 : np > VD_MAX_SEGMENTS ? VD_MAX_SEGMENTS : np;
     int n = 0;
     for (int q = 0; q < np; q++) {
-        const vd_road_segment *s = &p->segments[q];
+        const vd_road_segment *s = &segs[q];
         double L = s->length, k0 = s->curvature_start, k1 = s->curvature_end;
         if (s->type == VD_SEG_LINE)
             k0 = k1 = 0.0;
@@ -852,31 +852,116 @@ static void place_segment(vd_road *r, int i, double want, double scale, int *nk,
     r->y0[i + 1] = ye;
 }
 
-void vd_road_init(vd_road *r, const vd_road_params *p)
+/* The segments the road is made of: the YAML centre line or an OpenDRIVE
+ * road's driven lane (odr_ext_segments). */
+static const vd_road_segment *road_segments(const vd_road_params *p, int *np)
+{
+    if (p && p->ext)
+        return odr_ext_segments(p->ext, np);
+    int n = p ? p->n_segments : 0;
+    *np = n < 0 ? 0 : n > VD_MAX_SEGMENTS ? VD_MAX_SEGMENTS : n;
+    return p ? p->segments : NULL;
+}
+
+/* The arrays: the struct's buffers when they hold the road, else the heap
+ * (OpenDRIVE). 0, or -1 when memory runs out. */
+static int road_storage(vd_road *r, int nseg, int nknot)
+{
+    if (nseg <= VD_MAX_SEGMENTS && nknot <= VD_ROAD_MAX_KNOTS) {
+        r->s0 = r->b_s0;
+        r->x0 = r->b_x0;
+        r->y0 = r->b_y0;
+        r->h0 = r->b_h0;
+        r->seg = r->b_seg;
+        r->knot = r->b_knot;
+        return 0;
+    }
+    size_t n = (size_t)nseg + 1;
+    r->heap = 1;
+    r->s0 = calloc(4 * n, sizeof(double));
+    r->seg = calloc(n, sizeof *r->seg);
+    r->knot = calloc((size_t)nknot, sizeof *r->knot);
+    if (!r->s0 || !r->seg || !r->knot)
+        return -1;
+    r->x0 = r->s0 + n;
+    r->y0 = r->s0 + 2 * n;
+    r->h0 = r->s0 + 3 * n;
+    return 0;
+}
+
+void vd_road_free(vd_road *r)
+{
+    if (r->heap) {
+        free(r->s0);
+        free(r->seg);
+        free(r->knot);
+    }
+    r->heap = 0;
+    r->s0 = r->x0 = r->y0 = r->h0 = NULL;
+    r->seg = NULL;
+    r->knot = NULL;
+}
+
+/* Knot budget: m + 1 per arc or clothoid; a YAML road's is
+ * VD_ROAD_MAX_KNOTS (so its evaluation never changes), a longer road gets
+ * 16 per segment more. */
+static int knot_budget(int nseg)
+{
+    return nseg <= VD_MAX_SEGMENTS ? VD_ROAD_MAX_KNOTS : VD_ROAD_MAX_KNOTS + 16 * nseg;
+}
+
+/* Scratch of init: the pieces and the clearances' work arrays. */
+typedef struct init_work {
+    double *want;
+    piece *pc;
+    double *cw;
+} init_work;
+
+static void free_work(init_work *w)
+{
+    free(w->want);
+    free(w->pc);
+    free(w->cw);
+}
+
+static void set_start(vd_road *r, const vd_road_params *p);
+
+static void road_reset(vd_road *r, const vd_road_params *p)
 {
     memset(r, 0, sizeof *r);
     r->p = p;
+    road_storage(r, 0, 0);
+    set_start(r, p);
+}
+
+static void set_start(vd_road *r, const vd_road_params *p)
+{
     r->s0[0] = 0.0;
     r->x0[0] = p ? p->x0 : 0.0;
     r->y0[0] = p ? p->y0 : 0.0;
     r->h0[0] = p ? p->heading : 0.0;
-    r->flat = !p || (p->grade == 0.0 && p->crossfall == 0.0 && p->n_bumps <= 0);
+    if (p && p->ext)
+        odr_ext_start(p->ext, &r->x0[0], &r->y0[0], &r->h0[0]);
+    r->flat = !p || (!p->ext && p->grade == 0.0 && p->crossfall == 0.0 && p->n_bumps <= 0);
+}
 
-    double want[VD_MAX_SEGMENTS], wsum = 0.0;
-    int ncurved = 0;
-    int n = plan_segments(r, p, want, &wsum, &ncurved);
-    r->n = n;
-    /* the knot budget: m + 1 per arc or clothoid */
-    double scale = wsum + ncurved > VD_ROAD_MAX_KNOTS
-                       ? (double)(VD_ROAD_MAX_KNOTS - 2 * ncurved) / wsum
-                       : 1.0;
+static vd_status init_fail(vd_road *r, const vd_road_params *p, init_work *w)
+{
+    free_work(w);
+    vd_road_free(r);
+    road_reset(r, NULL);
+    r->p = p;
+    return VD_ERR_INTERNAL;
+}
 
-    /* poses, knots, bounding circles, pieces */
+/* poses, knots, bounding circles, pieces; the clearances */
+static void init_place(vd_road *r, const vd_road_params *p, int n, double scale, init_work *w)
+{
     static const double pinf = BIG;
-    piece pc[MAX_PIECES];
+    piece *pc = w->pc;
     int npc = 1, nk = 0; /* pc[0]: the start continuation, below */
     for (int i = 0; i < n; i++)
-        place_segment(r, i, r->seg[i].kind == K_LINE ? 0.0 : want[i], scale, &nk, pc, &npc);
+        place_segment(r, i, r->seg[i].kind == K_LINE ? 0.0 : w->want[i], scale, &nk, pc, &npc);
     r->nknots = nk;
     r->seg[n].c = vd_cos(r->h0[n]);
     r->seg[n].sn = vd_sin(r->h0[n]);
@@ -888,14 +973,44 @@ void vd_road_init(vd_road *r, const vd_road_params *p)
         r->closed = 1;
         r->lap = r->s0[n];
         memmove(pc, pc + 1, (size_t)(npc - 1) * sizeof pc[0]);
-        init_clearance(pc, npc - 1, 1);
+        init_clearance(pc, npc - 1, 1, w->cw);
         return;
     }
     pc[0] = (piece){r->x0[0], r->y0[0], -r->seg[0].c,    -r->seg[0].sn, pinf, 0.0, 0.0,
                     0.0,      1,        &r->clear_before};
     pc[npc++] = (piece){r->x0[n], r->y0[n], r->seg[n].c, r->seg[n].sn,   pinf, 0.0,
                         0.0,      0.0,      1,           &r->clear_after};
-    init_clearance(pc, npc, 0);
+    init_clearance(pc, npc, 0, w->cw);
+}
+
+vd_status vd_road_init(vd_road *r, const vd_road_params *p)
+{
+    road_reset(r, p);
+    int np = 0;
+    const vd_road_segment *segs = road_segments(p, &np);
+    int budget = knot_budget(np);
+    init_work w = {NULL, NULL, NULL};
+    double want_b[VD_MAX_SEGMENTS];
+    piece pc_b[MAX_PIECES];
+    double cw_b[3 * MAX_PIECES];
+    size_t maxpc = (size_t)budget + (size_t)np + 2;
+    if (np > VD_MAX_SEGMENTS) {
+        w.want = calloc((size_t)np, sizeof *w.want);
+        w.pc = calloc(maxpc, sizeof *w.pc);
+        w.cw = calloc(3 * maxpc, sizeof *w.cw);
+        if (!w.want || !w.pc || !w.cw || road_storage(r, np, budget) != 0)
+            return init_fail(r, p, &w);
+        set_start(r, p);
+    }
+    init_work use = {w.want ? w.want : want_b, w.pc ? w.pc : pc_b, w.cw ? w.cw : cw_b};
+    double wsum = 0.0;
+    int ncurved = 0;
+    int n = plan_segments(r, segs, np, use.want, &wsum, &ncurved);
+    r->n = n;
+    double scale = wsum + ncurved > budget ? (double)(budget - 2 * ncurved) / wsum : 1.0;
+    init_place(r, p, n, scale, &use);
+    free_work(&w);
+    return VD_OK;
 }
 
 /* ---- the public queries ----------------------------------------------------------- */
@@ -982,6 +1097,10 @@ void vd_road_query(const vd_road *r, double x, double y, int *hint, double *h, d
     if (off)
         *off = of;
     const vd_road_params *p = r->p;
+    if (p && p->ext) {
+        odr_ext_surface(p->ext, p->mu, st, of, f.k, f.c, f.sn, h, n, mu);
+        return;
+    }
     if (r->flat) {
         *h = 0.0;
         n[0] = 0.0;
@@ -1022,4 +1141,16 @@ void vd_road_query(const vd_road *r, double x, double y, int *hint, double *h, d
         }
     }
     *mu = m;
+}
+
+void vd_road_edges(const vd_road *r, double s, double *left, double *right)
+{
+    const vd_road_params *p = r->p;
+    if (p && p->ext) {
+        odr_ext_edges(p->ext, s, left, right);
+        return;
+    }
+    double hw = p ? p->half_width : 1e4;
+    *left = hw;
+    *right = -hw;
 }

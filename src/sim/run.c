@@ -240,8 +240,8 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     long long nsteps = llround(duration / dt);
 
     vd_road road;
-    vd_road_init(&road, &sc->road);
-    vd_model *m = calloc(1, sizeof *m);
+    vd_status rst = vd_road_init(&road, &sc->road);
+    vd_model *m = rst == VD_OK ? calloc(1, sizeof *m) : NULL;
     vd_man_run *mr = NULL;
     vd_ctl_chain *chain = NULL;
     vd_trace *tr = NULL;
@@ -340,6 +340,7 @@ cleanup:
     vd_ctl_chain_free(chain);
     vd_man_run_free(mr);
     free(m);
+    vd_road_free(&road);
     return st;
 }
 
