@@ -42,7 +42,7 @@ SRC      := $(filter-out src/main.c src/tools/%,$(SRC))
 OBJ      := $(SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/obj/gen/embedded.o
 TEST_SRC := tests/test_main.c $(sort $(wildcard tests/unit/*.c tests/validation/*.c))
 TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
-EMBED    := $(sort $(wildcard scenarios/*.yaml vehicles/*.yaml tires/*.tir))
+EMBED    := $(sort $(wildcard scenarios/*.yaml vehicles/*.yaml tires/*.tir roads/*.xodr))
 DEMO     := scenarios/braking-100-0-abs.yaml
 
 # bats --jobs runs tests through GNU parallel (not moreutils' parallel).
@@ -340,6 +340,7 @@ INST_FILES   = $(INSTALL_BIN):bin:755 docs/vdtest.1:share/man/man1:644 \
 	$(patsubst %,%:share/vdtest/plots:644,$(wildcard plots/*.gp)) \
 	$(patsubst %,%:share/vdtest/vehicles:644,$(wildcard vehicles/*.yaml)) \
 	$(patsubst %,%:share/vdtest/tires:644,$(wildcard tires/*.tir)) \
+	$(patsubst %,%:share/vdtest/roads:644,$(wildcard roads/*.xodr)) \
 	$(patsubst %,%:share/vdtest/scenarios:644,$(wildcard scenarios/*.yaml)) \
 	$(patsubst %,%:share/vdtest/scenarios/sweeps:644,$(wildcard scenarios/sweeps/*.yaml)) \
 	include/vdtest/controller.h:include/vdtest:644 \

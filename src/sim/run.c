@@ -250,7 +250,11 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
         st = vd_error_set(err, VD_ERR_INTERNAL, NULL, 0, 0, "out of memory");
         goto cleanup;
     }
-    st = vd_model_init(m, veh, &road, 0.0, 0.0, 0.0, sc->maneuver.initial_speed, err);
+    /* a YAML road's car starts at the origin heading +X (its start is the
+     * scenario's to place); an OpenDRIVE lane's at the lane's start */
+    int on_lane = sc->road.ext != NULL;
+    st = vd_model_init(m, veh, &road, on_lane ? road.x0[0] : 0.0, on_lane ? road.y0[0] : 0.0,
+                       on_lane ? road.h0[0] : 0.0, sc->maneuver.initial_speed, err);
     if (st != VD_OK)
         goto cleanup;
     if ((st = vd_model_check_step(m, dt, err)) != VD_OK) {
