@@ -27,6 +27,8 @@ static const struct command {
     {"plot", vd_cmd_plot, "draw a run or a sweep with gnuplot (PNG, SVG)"},
     {"tire", vd_cmd_tire,
      "print a tire's steady-state characteristic (.tir or vehicle file) as CSV"},
+    {"road", vd_cmd_road,
+     "sample a road (.xodr or a scenario's) as CSV: stations, pose, height, width"},
     {"report", vd_cmd_report, "one HTML page of check runs, sweeps and runs (verdicts, plots)"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])

@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #include "vdtest/config.h"
+#include "vdtest/io.h"
 #include "vdtest/status.h"
 #include "vdtest/util.h"
 
@@ -35,6 +36,7 @@ int vd_cmd_merge(int argc, char **argv);
 int vd_cmd_plot(int argc, char **argv);
 int vd_cmd_report(int argc, char **argv);
 int vd_cmd_tire(int argc, char **argv);
+int vd_cmd_road(int argc, char **argv);
 /* `vdtest help TOPIC ...` for the topics that are not commands (argv[0] the
  * topic): maneuvers [TYPE], keys. -1 when argv[0] is no such topic. */
 int vd_help_topic(int argc, char **argv);
@@ -145,6 +147,16 @@ typedef struct vd_tire_cut {
  * by plots/tire.gp on the cut, one curve per load of fz (nfz), titled
  * title. Written under a temporary name and renamed; 0 or an exit code
  * after the message (nothing left under png). */
+/* gnuplot (tire_plot.c): name='value' for -e, a quote in value doubled;
+ * run gnuplot -d -e VARS SCRIPT, its output on our stderr: 0 or -1
+ * (message as "vdtest CMD: ..."). */
+void vd_gp_str(vd_buf *b, const char *name, const char *value);
+int vd_gnuplot_run(const char *cmd, const char *gnuplot, const char *script, const char *vars);
+/* vdtest road --plot (road_plot.c): the road r from above, the title
+ * names the file; 0 or an exit code */
+struct vd_road;
+int vd_road_plot(const char *png, const struct vd_road *r, const char *title);
+
 int vd_tire_plot(const char *png, const char *csv, size_t n, const char *title, const double *fz,
                  int nfz, const vd_tire_cut *cut);
 

@@ -16,8 +16,7 @@
 
 extern char **environ;
 
-/* name='value' for gnuplot's -e, a quote in value doubled */
-static void gp_str(vd_buf *b, const char *name, const char *value)
+void vd_gp_str(vd_buf *b, const char *name, const char *value)
 {
     vd_buf_printf(b, "%s='", name);
     for (const char *p = value; *p; p++) {
@@ -32,9 +31,9 @@ static void gp_str(vd_buf *b, const char *name, const char *value)
 static int gp_vars(vd_buf *v, const char *csv, const char *out, const char *title,
                    const double *fz, int nfz, const vd_tire_cut *cut)
 {
-    gp_str(v, "table", csv);
-    gp_str(v, "out", out);
-    gp_str(v, "title", title);
+    vd_gp_str(v, "table", csv);
+    vd_gp_str(v, "out", out);
+    vd_gp_str(v, "title", title);
     vd_buf_puts(v, "loads='");
     for (int i = 0; i < nfz; i++)
         vd_buf_printf(v, "%s%.17g", i ? " " : "", fz[i]);
@@ -43,15 +42,14 @@ static int gp_vars(vd_buf *v, const char *csv, const char *out, const char *titl
     return v->failed ? -1 : 0;
 }
 
-/* Run gnuplot -d -e VARS SCRIPT, its output on our stderr: 0 or -1. */
-static int run_gnuplot(const char *gnuplot, const char *script, const char *vars)
+int vd_gnuplot_run(const char *cmd, const char *gnuplot, const char *script, const char *vars)
 {
     char *argv[] = {(char *)gnuplot, (char *)"-d",   (char *)"-e",
                     (char *)vars,    (char *)script, NULL};
     posix_spawn_file_actions_t fa;
     if (posix_spawn_file_actions_init(&fa) != 0 ||
         posix_spawn_file_actions_adddup2(&fa, 2, 1) != 0) {
-        fprintf(stderr, "vdtest tire: cannot start gnuplot: out of memory\n");
+        fprintf(stderr, "vdtest %s: cannot start gnuplot: out of memory\n", cmd);
         return -1;
     }
     fflush(stdout);
@@ -60,18 +58,18 @@ static int run_gnuplot(const char *gnuplot, const char *script, const char *vars
     int err = posix_spawn(&pid, gnuplot, &fa, NULL, argv, environ);
     posix_spawn_file_actions_destroy(&fa);
     if (err != 0) {
-        fprintf(stderr, "vdtest tire: cannot run %s: %s\n", gnuplot, strerror(err));
+        fprintf(stderr, "vdtest %s: cannot run %s: %s\n", cmd, gnuplot, strerror(err));
         return -1;
     }
     int status;
     while (waitpid(pid, &status, 0) < 0)
         if (errno != EINTR) {
-            fprintf(stderr, "vdtest tire: waiting for gnuplot: %s\n", strerror(errno));
+            fprintf(stderr, "vdtest %s: waiting for gnuplot: %s\n", cmd, strerror(errno));
             return -1;
         }
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
         return 0;
-    fprintf(stderr, "vdtest tire: gnuplot failed on %s\n", script);
+    fprintf(stderr, "vdtest %s: gnuplot failed on %s\n", cmd, script);
     return -1;
 }
 
@@ -88,7 +86,7 @@ static int draw(const char *png, const char *tcsv, const char *tpng, const char 
     if (rc)
         fprintf(stderr, "vdtest tire: out of memory\n");
     else
-        rc = run_gnuplot(gnuplot, script, v.p);
+        rc = vd_gnuplot_run("tire", gnuplot, script, v.p);
     vd_buf_free(&v);
     char why[160];
     if (!rc && vd_plot_complete(tpng, "png", why, sizeof why) != 0) {

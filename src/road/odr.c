@@ -155,8 +155,9 @@ static int geo_kind(prs *p, const xmlNode *gn, odr_geo *g)
             if (num(p, k, "curvStart", 1, 0, &g->k0) || num(p, k, "curvEnd", 1, 0, &g->k1))
                 return -1;
             if (!(g->len > 0.0))
-                return fail(p, k, "<spiral>: the record's length must be > 0 (a spiral of zero "
-                                  "length has no curvature rate)",
+                return fail(p, k,
+                            "<spiral>: the record's length must be > 0 (a spiral of zero "
+                            "length has no curvature rate)",
                             "", "");
         } else if (is(k, "poly3")) {
             static const char *const cn[] = {"a", "b", "c", "d"};
@@ -177,8 +178,9 @@ static int geo_kind(prs *p, const xmlNode *gn, odr_geo *g)
                             pr, "");
             g->normalized = strcmp(pr, "normalized") == 0;
         } else {
-            return fail(p, k, "<geometry>: unsupported geometry <%s> (line, arc, spiral, poly3 "
-                              "and paramPoly3 are)",
+            return fail(p, k,
+                        "<geometry>: unsupported geometry <%s> (line, arc, spiral, poly3 "
+                        "and paramPoly3 are)",
                         (const char *)k->name, "");
         }
         return 0;
@@ -221,9 +223,10 @@ static int plan_view(prs *p, const xmlNode *pv, odr_road *rd)
 /* ---- lanes --------------------------------------------------------------------------- */
 static int drivable_type(const char *t)
 {
-    static const char *const dr[] = {"driving", "entry",    "exit",          "onRamp",
-                                     "offRamp", "connectingRamp", "slipLane", "bidirectional",
-                                     "onramp",  "offramp",  "connectingramp", NULL};
+    static const char *const dr[] = {"driving",  "entry",          "exit",
+                                     "onRamp",   "offRamp",        "connectingRamp",
+                                     "slipLane", "bidirectional",  "onramp",
+                                     "offramp",  "connectingramp", NULL};
     for (int i = 0; dr[i]; i++)
         if (strcmp(dr[i], t) == 0)
             return 1;
@@ -328,7 +331,8 @@ static int lanes(prs *p, const xmlNode *ln, odr_road *rd)
 static int profiles(prs *p, const xmlNode *rn, odr_road *rd)
 {
     const xmlNode *ep = child(rn, "elevationProfile"), *lp = child(rn, "lateralProfile");
-    if (polys(p, ep, "elevation", "s", &rd->elev) || polys(p, lp, "superelevation", "s", &rd->super))
+    if (polys(p, ep, "elevation", "s", &rd->elev) ||
+        polys(p, lp, "superelevation", "s", &rd->super))
         return -1;
     for (const xmlNode *k = ep ? ep->children : NULL; k; k = k->next)
         if (k->type == XML_ELEMENT_NODE && !is(k, "elevation"))

@@ -22,13 +22,13 @@ enum { ODR_LINE, ODR_ARC, ODR_SPIRAL, ODR_POLY3, ODR_PPOLY3 };
 
 /* one planView geometry record */
 typedef struct odr_geo {
-    int kind, line;          /* ODR_*, its line in the file */
+    int kind, line;           /* ODR_*, its line in the file */
     double s, x, y, hdg, len; /* as stated */
-    double k0, k1;           /* arc: k0; spiral: curvStart, curvEnd [1/m] */
-    double c[8];             /* poly3: a b c d; paramPoly3: aU bU cU dU aV bV cV dV */
-    int normalized;          /* paramPoly3: pRange normalized (p in [0, 1]) */
-    double pmax;             /* poly3 / paramPoly3: the parameter at the record's end */
-    double plen;             /* poly3 / paramPoly3: the curve's true arc length to pmax */
+    double k0, k1;            /* arc: k0; spiral: curvStart, curvEnd [1/m] */
+    double c[8];              /* poly3: a b c d; paramPoly3: aU bU cU dU aV bV cV dV */
+    int normalized;           /* paramPoly3: pRange normalized (p in [0, 1]) */
+    double pmax;              /* poly3 / paramPoly3: the parameter at the record's end */
+    double plen;              /* poly3 / paramPoly3: the curve's true arc length to pmax */
 } odr_geo;
 
 typedef struct odr_material {

@@ -41,11 +41,11 @@
 #include "odr.h"
 #include "vdtest/util.h"
 
-#define NODE_STEP 1.0   /* [m] */
-#define NODE_TURN 0.02  /* [rad] */
-#define TOL_POS 1e-6    /* record start against the previous record's end [m] */
-#define TOL_HDG 1e-9    /* [rad] */
-#define GAP_ERROR 0.1   /* beyond: the road is not continuous, an error [m] */
+#define NODE_STEP 1.0  /* [m] */
+#define NODE_TURN 0.02 /* [rad] */
+#define TOL_POS 1e-6   /* record start against the previous record's end [m] */
+#define TOL_HDG 1e-9   /* [rad] */
+#define GAP_ERROR 0.1  /* beyond: the road is not continuous, an error [m] */
 
 struct vd_road_ext {
     char name[1024], road[256];
@@ -106,8 +106,8 @@ static int outer_drivable(const odr_section *sec, int sg)
 }
 
 /* ---- building the driven line -------------------------------------------------------- */
-static int add_seg(vd_road_ext *e, vd_segment_type ty, double len, double k0, double k1, double rs,
-                   double re)
+static int add_seg(vd_road_ext *e, vd_segment_type ty, double len, double k0, double k1,
+                   double rs, double re)
 {
     if (e->nseg + 1 >= e->cap) {
         int cap = e->cap ? 2 * e->cap : 256;
@@ -263,8 +263,7 @@ static int fit_record(vd_road_ext *e, const odr_geo *g, const double *nd, int n,
     }
     int rc = 0;
     for (int j = 0; j + 1 < n && rc == 0; j++) {
-        double kj = j == 0 ? (H[1] - H[0]) / L[0]
-                           : (H[j + 1] - H[j - 1]) / (L[j - 1] + L[j]);
+        double kj = j == 0 ? (H[1] - H[0]) / L[0] : (H[j + 1] - H[j - 1]) / (L[j - 1] + L[j]);
         double k1 = 2.0 * (H[j + 1] - H[j]) / L[j] - kj;
         if (L[j] > 0.0)
             rc = add_seg(e, VD_SEG_CLOTHOID, L[j], kj, k1, nd[j], nd[j + 1]);
@@ -283,9 +282,9 @@ static int record(vd_road_ext *e, const odr_geo *g, vd_error *err)
         return 0;
     int nb = breaks(e->rd, e->lane, g->s, g->s + g->len, b, CAP);
     if (g->kind <= ODR_SPIRAL && d_zero(e->rd, e->lane, b, nb)) {
-        vd_segment_type ty = g->kind == ODR_LINE                      ? VD_SEG_LINE
+        vd_segment_type ty = g->kind == ODR_LINE                    ? VD_SEG_LINE
                              : g->kind == ODR_ARC || g->k0 == g->k1 ? VD_SEG_ARC
-                                                                      : VD_SEG_CLOTHOID;
+                                                                    : VD_SEG_CLOTHOID;
         double k0 = g->kind == ODR_LINE ? 0.0 : g->k0, k1 = g->kind == ODR_LINE ? 0.0 : g->k1;
         if (ty == VD_SEG_ARC && k0 == 0.0)
             ty = VD_SEG_LINE;
@@ -367,10 +366,11 @@ static int pick_road(vd_road_ext *e, const char *road, vd_error *err)
         o += (size_t)snprintf(ids + o, sizeof ids - o, "%s'%s'", i ? ", " : "", f->road[i].id);
     if (road[0] == '\0')
         vd_error_set(err, VD_ERR_INPUT, NULL, 0, 0,
-                     "%s holds %d roads: say which (road: ID; one of %s)", e->name, f->nroad, ids);
+                     "%s holds %d roads: say which (road: ID; one of %s)", e->name, f->nroad,
+                     ids);
     else
-        vd_error_set(err, VD_ERR_INPUT, NULL, 0, 0, "%s has no road '%s' (its roads: %s)", e->name,
-                     road, ids);
+        vd_error_set(err, VD_ERR_INPUT, NULL, 0, 0, "%s has no road '%s' (its roads: %s)",
+                     e->name, road, ids);
     return -1;
 }
 
@@ -547,4 +547,13 @@ double vd_road_ext_ref_station(const vd_road_ext *e, double s)
 {
     double ratio;
     return ref_station(e, s, &ratio);
+}
+
+int vd_road_ext_reference(const vd_road_ext *e, double s, double *x, double *y, double *h,
+                          double *k)
+{
+    if (e->lane != 0)
+        return 0;
+    odr_ref_eval(e->rd, s, x, y, h, k);
+    return 1;
 }
