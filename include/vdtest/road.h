@@ -194,10 +194,14 @@ void vd_odr_release_all(void);
  * (lane 0: the drivable width, edge to edge) [m] */
 void vd_road_ext_profile(const vd_road_ext *e, double s, double *z, double *superelevation,
                          double *width);
-/* lane 0 (the reference line): its exact pose and curvature at station s
- * (the records evaluated from their stated starts; 1), else 0 */
-int vd_road_ext_reference(const vd_road_ext *e, double s, double *x, double *y, double *h,
-                          double *k);
+/* the reference line at its station s (clamped to the road), exact (the
+ * records evaluated from their stated starts): pose, height, curvature,
+ * superelevation, the drivable width edge to edge. 1 when the loaded lane
+ * is 0 (the reference line itself), else 0 (the values are still given). */
+int vd_road_ext_reference(const vd_road_ext *e, double s, double *x, double *y, double *z,
+                          double *h, double *k, double *superelevation, double *width);
+/* the reference line's length (the road's stated length) [m] */
+double vd_road_ext_length(const vd_road_ext *e);
 /* the reference line's station at lane station s */
 double vd_road_ext_ref_station(const vd_road_ext *e, double s);
 

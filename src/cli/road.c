@@ -175,19 +175,31 @@ static void put_row(vd_buf *b, const vd_road *r, double s, int *hint)
 {
     const vd_road_params *p = r->p;
     double x, y, h, k, z, n[3], mu, sup, w;
-    vd_road_point(r, s, 0.0, &x, &y, &h, &k);
-    vd_road_query(r, x, y, hint, &z, n, &mu, NULL, NULL);
-    if (p->ext)
-        vd_road_ext_reference(p->ext, s, &x, &y, &h, &k); /* the reference line: exact */
-    if (p->ext) {
-        double z0;
-        vd_road_ext_profile(p->ext, s, &z0, &sup, &w);
+    if (p->ext && vd_road_ext_reference(p->ext, s, &x, &y, &z, &h, &k, &sup, &w)) {
+        /* the reference line, exact, at its own stations */
     } else {
-        sup = atan(p->crossfall);
-        w = 2.0 * p->half_width;
+        vd_road_point(r, s, 0.0, &x, &y, &h, &k);
+        vd_road_query(r, x, y, hint, &z, n, &mu, NULL, NULL);
+        if (p->ext) {
+            double z0;
+            vd_road_ext_profile(p->ext, s, &z0, &sup, &w);
+        } else {
+            sup = atan(p->crossfall);
+            w = 2.0 * p->half_width;
+        }
     }
     vd_buf_printf(b, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s, x, y, z, h, k, sup,
                   w);
+}
+
+/* the last station: the road's (a .xodr's reference line: its length) */
+static double road_length(const vd_road *r)
+{
+    const vd_road_params *p = r->p;
+    double x, y, z, h, k, sup, w;
+    if (p->ext && vd_road_ext_reference(p->ext, 0.0, &x, &y, &z, &h, &k, &sup, &w))
+        return vd_road_ext_length(p->ext);
+    return r->s0[r->n];
 }
 
 static int table(const road_args *a, const vd_road *r, vd_buf *b)
@@ -198,7 +210,7 @@ static int table(const road_args *a, const vd_road *r, vd_buf *b)
         for (int i = 0; i < a->nat; i++)
             put_row(b, r, a->at[i], &hint);
     } else {
-        double L = r->s0[r->n], ds = a->has_step ? a->step : 1.0;
+        double L = road_length(r), ds = a->has_step ? a->step : 1.0;
         double m = floor(L / ds * (1.0 + 1e-12));
         if (m + 2 > ROAD_MAX_ROWS)
             return vd_usage_error("road", "--step %g m: more than %ld rows", ds, ROAD_MAX_ROWS);
@@ -281,8 +293,8 @@ static int run_road(const road_args *a)
 
 int vd_cmd_road(int argc, char **argv)
 {
-    static const vd_opt opts[] = {{"road", 0, 1},   {"lane", 0, 1},      {"step", 0, 1},
-                                  {"at", 0, 1},     {"output", 'o', 1},  {"plot", 0, 1},
+    static const vd_opt opts[] = {{"road", 0, 1},   {"lane", 0, 1},     {"step", 0, 1},
+                                  {"at", 0, 1},     {"output", 'o', 1}, {"plot", 0, 1},
                                   {"help", 'h', 0}, {0, 0, 0}};
     road_args a;
     memset(&a, 0, sizeof a);

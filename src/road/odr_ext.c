@@ -185,11 +185,18 @@ static int d_zero(const odr_road *rd, int lane, const double *b, int nb)
     return 1;
 }
 
+/* |dP_ref/ds|: 1, but a poly3's or paramPoly3's true arc length is
+ * scaled to its stated length (odr_geom.c) */
+static double ref_speed(const odr_geo *g)
+{
+    return g->kind >= ODR_POLY3 && g->len > 0.0 && g->plen > 0.0 ? g->plen / g->len : 1.0;
+}
+
 static double lane_heading(const odr_road *rd, const odr_geo *g, int lane, double s, double *k)
 {
     double x, y, h, dd, d = lane_d(rd, lane, s, &dd);
     odr_geo_eval(g, s - g->s, &x, &y, &h, k);
-    return h + atan2(dd, 1.0 - *k * d);
+    return h + atan2(dd, ref_speed(g) * (1.0 - *k * d));
 }
 
 static double lane_len(const odr_road *rd, const odr_geo *g, int lane, double a, double b)
@@ -200,11 +207,11 @@ static double lane_len(const odr_road *rd, const odr_geo *g, int lane, double a,
     static const double gw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
                                  0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
                                  0.2223810344533745, 0.1012285362903763};
-    double m = 0.5 * (a + b), h = 0.5 * (b - a), sum = 0.0;
+    double m = 0.5 * (a + b), h = 0.5 * (b - a), sum = 0.0, f = ref_speed(g);
     for (int q = 0; q < 8; q++) {
         double s = m + h * gx[q], x, y, hd, k, dd, d = lane_d(rd, lane, s, &dd);
         odr_geo_eval(g, s - g->s, &x, &y, &hd, &k);
-        sum += gw[q] * hypot(1.0 - k * d, dd);
+        sum += gw[q] * hypot(f * (1.0 - k * d), dd);
     }
     return h * sum;
 }
@@ -549,11 +556,21 @@ double vd_road_ext_ref_station(const vd_road_ext *e, double s)
     return ref_station(e, s, &ratio);
 }
 
-int vd_road_ext_reference(const vd_road_ext *e, double s, double *x, double *y, double *h,
-                          double *k)
+int vd_road_ext_reference(const vd_road_ext *e, double s, double *x, double *y, double *z,
+                          double *h, double *k, double *superelevation, double *width)
 {
-    if (e->lane != 0)
-        return 0;
-    odr_ref_eval(e->rd, s, x, y, h, k);
-    return 1;
+    const odr_road *rd = e->rd;
+    double sr = s < 0.0 ? 0.0 : s > rd->length ? rd->length : s;
+    const odr_section *sec = &rd->sec[odr_section_at(rd, sr)];
+    odr_ref_eval(rd, sr, x, y, h, k);
+    *z = odr_polys_eval(&rd->elev, sr, NULL);
+    *superelevation = odr_polys_eval(&rd->super, sr, NULL);
+    *width = border(rd, sec, sr, outer_drivable(sec, 1)) -
+             border(rd, sec, sr, outer_drivable(sec, -1));
+    return e->lane == 0;
+}
+
+double vd_road_ext_length(const vd_road_ext *e)
+{
+    return e->rd->length;
 }

@@ -1,0 +1,287 @@
+/* vdtest — unit tests of the OpenDRIVE reader and geometry (src/road/odr*.c)
+ * on the shipped roads/country-road.xodr and on records made here:
+ * every record of the file ends where the next one states it starts; spiral
+ * end points against the Fresnel series (k0 = 0) or Simpson's rule (k0 != 0),
+ * arcs against the closed form, paramPoly3 against direct evaluation of its
+ * cubics (both pRange kinds); the driven lane against the exact offset of
+ * the reference line; friction, edges and height from the lanes and
+ * profiles. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "../../src/road/odr.h"
+#include "../test.h"
+#include "vdtest/road.h"
+
+#define PI 3.14159265358979323846
+
+static void country_path(char *buf, size_t n)
+{
+    snprintf(buf, n, "%s/roads/country-road.xodr", vd_test_srcdir());
+}
+
+static int load_country(odr_file *f)
+{
+    char path[1024], notes[600];
+    vd_error err;
+    country_path(path, sizeof path);
+    vd_status st = odr_parse(path, NULL, 0, f, &err, notes, sizeof notes);
+    CHECK_MSG(st == VD_OK, "%s:%d: %s", err.file, err.line, err.msg);
+    return st == VD_OK ? 0 : -1;
+}
+
+/* The issue's acceptance: for every geometry record, the previous record
+ * evaluated to its end lands on the record's stated start: x, y within
+ * 1e-6 m, hdg within 1e-9 rad. (roads/mkroads.py wrote the starts from
+ * mpmath at 30 digits, printed to 17: the file itself is good to ~1e-13 m,
+ * so what is measured is the evaluation.) */
+TEST(odr_country_records_chain)
+{
+    odr_file f;
+    if (load_country(&f))
+        return;
+    CHECK(f.nroad == 1);
+    const odr_road *rd = &f.road[0];
+    CHECK(rd->ngeo == 10);
+    double worst_p = 0.0, worst_h = 0.0;
+    for (int i = 1; i < rd->ngeo; i++) {
+        const odr_geo *p = &rd->geo[i - 1], *g = &rd->geo[i];
+        double x, y, h, k;
+        odr_geo_eval(p, p->len, &x, &y, &h, &k);
+        CHECK_NEAR(x, g->x, 1e-6);
+        CHECK_NEAR(y, g->y, 1e-6);
+        CHECK_NEAR(h, g->hdg, 1e-9);
+        worst_p = fmax(worst_p, hypot(x - g->x, y - g->y));
+        worst_h = fmax(worst_h, fabs(h - g->hdg));
+    }
+    printf("  country-road.xodr: worst record joint %.3g m, %.3g rad\n", worst_p, worst_h);
+    odr_file_free(&f);
+}
+
+/* int_0^L cos, sin (c u^2) du by the Fresnel series (an independent method:
+ * the code integrates by Gauss-Legendre panels) */
+static void fresnel_series(double c, double L, double *fx, double *fy)
+{
+    double sx = 0.0, sy = 0.0, t = c * L * L; /* the phase at L */
+    double term = L;                          /* L t^n / n! */
+    for (int n = 0; n < 40; n++) {
+        double v = term / (2 * n + 1);
+        switch (n % 4) {
+        case 0:
+            sx += v;
+            break;
+        case 1:
+            sy += v;
+            break;
+        case 2:
+            sx -= v;
+            break;
+        default:
+            sy -= v;
+            break;
+        }
+        term *= t / (n + 1);
+    }
+    *fx = sx;
+    *fy = sy;
+}
+
+/* Simpson's rule, 200000 intervals: error ~ L^5 max|f''''| / (180 N^4),
+ * below 1e-12 m for the road's spirals (phase derivatives <= 0.01 / m) */
+static void simpson(double h0, double k0, double dk, double L, double *fx, double *fy)
+{
+    const int N = 200000;
+    double sx = 0.0, sy = 0.0, hh = L / N;
+    for (int i = 0; i <= N; i++) {
+        double u = i * hh, ph = h0 + k0 * u + 0.5 * dk * u * u;
+        double w = i == 0 || i == N ? 1.0 : i % 2 ? 4.0 : 2.0;
+        sx += w * cos(ph);
+        sy += w * sin(ph);
+    }
+    *fx = sx * hh / 3.0;
+    *fy = sy * hh / 3.0;
+}
+
+/* Spirals and arcs of the file: the end point from the record's start by
+ * an independent formula, within 1e-9 m (both sides are good to ~1e-12 m;
+ * 1e-9 leaves room for the rounding of 17-digit starts). */
+TEST(odr_spiral_arc_end_points)
+{
+    odr_file f;
+    if (load_country(&f))
+        return;
+    const odr_road *rd = &f.road[0];
+    int nsp = 0, narc = 0;
+    for (int i = 0; i < rd->ngeo; i++) {
+        const odr_geo *g = &rd->geo[i];
+        double x, y, h, k, ex, ey;
+        odr_geo_eval(g, g->len, &x, &y, &h, &k);
+        if (g->kind == ODR_ARC) {
+            ex = g->x + (sin(g->hdg + g->k0 * g->len) - sin(g->hdg)) / g->k0;
+            ey = g->y - (cos(g->hdg + g->k0 * g->len) - cos(g->hdg)) / g->k0;
+            narc++;
+        } else if (g->kind == ODR_SPIRAL) {
+            double dk = (g->k1 - g->k0) / g->len, fx, fy;
+            if (g->k0 == 0.0) { /* the series in the record's own frame */
+                fresnel_series(0.5 * dk, g->len, &fx, &fy);
+                ex = g->x + fx * cos(g->hdg) - fy * sin(g->hdg);
+                ey = g->y + fx * sin(g->hdg) + fy * cos(g->hdg);
+            } else {
+                simpson(g->hdg, g->k0, dk, g->len, &fx, &fy);
+                ex = g->x + fx;
+                ey = g->y + fy;
+            }
+            CHECK_NEAR(h, g->hdg + g->len * (g->k0 + 0.5 * dk * g->len), 1e-12);
+            CHECK_NEAR(k, g->k1, 1e-15);
+            nsp++;
+        } else {
+            continue;
+        }
+        CHECK_NEAR(x, ex, 1e-9);
+        CHECK_NEAR(y, ey, 1e-9);
+    }
+    CHECK(nsp == 4 && narc == 2);
+    odr_file_free(&f);
+}
+
+/* the station of a paramPoly3 at parameter p, independently: Simpson on
+ * the speed, scaled to the stated length */
+static double pp_station(const odr_geo *g, double p, double pmax)
+{
+    const int N = 20000;
+    double total = 0.0, part = 0.0;
+    for (int pass = 0; pass < 2; pass++) {
+        double b = pass ? p : pmax, hh = b / N, s = 0.0;
+        for (int i = 0; i <= N; i++) {
+            double q = i * hh, du = g->c[1] + q * (2 * g->c[2] + 3 * q * g->c[3]);
+            double dv = g->c[5] + q * (2 * g->c[6] + 3 * q * g->c[7]);
+            s += (i == 0 || i == N ? 1.0 : i % 2 ? 4.0 : 2.0) * hypot(du, dv);
+        }
+        *(pass ? &part : &total) = s * hh / 3.0;
+    }
+    return part / total * g->len;
+}
+
+static void pp_direct(const odr_geo *g, double p, double *x, double *y)
+{
+    double u = g->c[0] + p * (g->c[1] + p * (g->c[2] + p * g->c[3]));
+    double v = g->c[4] + p * (g->c[5] + p * (g->c[6] + p * g->c[7]));
+    *x = g->x + u * cos(g->hdg) - v * sin(g->hdg);
+    *y = g->y + u * sin(g->hdg) + v * cos(g->hdg);
+}
+
+/* paramPoly3 (the file's, pRange arcLength; and the same curve written
+ * with pRange normalized): at parameters p the direct cubic evaluation
+ * against the code at the station of p (Simpson's arc length; the code
+ * inverts Gauss-Legendre arc lengths by Newton): 1e-8 m (Simpson's error
+ * with 20000 intervals is ~1e-13 of the length; the rest is the inversion) */
+TEST(odr_parampoly3_direct)
+{
+    odr_file f;
+    if (load_country(&f))
+        return;
+    const odr_geo *g = &f.road[0].geo[9];
+    CHECK(g->kind == ODR_PPOLY3 && !g->normalized);
+    odr_geo n = *g; /* p' = p / len: the cubics' coefficients scaled */
+    double L = g->len;
+    n.normalized = 1;
+    for (int a = 0; a < 2; a++)
+        for (int j = 1; j < 4; j++)
+            n.c[4 * a + j] = g->c[4 * a + j] * pow(L, j);
+    odr_geo_prepare(&n);
+    for (int i = 0; i <= 8; i++) {
+        double p = L * i / 8.0, ds = pp_station(g, p, L), x, y, h, k, ex, ey;
+        pp_direct(g, p, &ex, &ey);
+        odr_geo_eval(g, ds, &x, &y, &h, &k);
+        CHECK_NEAR(x, ex, 1e-8);
+        CHECK_NEAR(y, ey, 1e-8);
+        double du = g->c[1] + p * (2 * g->c[2] + 3 * p * g->c[3]);
+        double dv = g->c[5] + p * (2 * g->c[6] + 3 * p * g->c[7]);
+        CHECK_NEAR(h, g->hdg + atan2(dv, du), 1e-9);
+        odr_geo_eval(&n, ds, &x, &y, &h, &k);
+        CHECK_NEAR(x, ex, 1e-8);
+        CHECK_NEAR(y, ey, 1e-8);
+    }
+    odr_file_free(&f);
+}
+
+static const vd_road_ext *country_lane(int lane)
+{
+    char path[1024], note[1400];
+    vd_error err;
+    const vd_road_ext *e = NULL;
+    country_path(path, sizeof path);
+    vd_status st = vd_odr_load(path, NULL, 0, "10", lane, &e, &err, note, sizeof note);
+    CHECK_MSG(st == VD_OK, "%s:%d: %s", err.file, err.line, err.msg);
+    return e;
+}
+
+/* The driven lane -1 (1.625 m right of the reference line) as road.c
+ * evaluates it against the exact offset of the exact reference line at
+ * the mapped station, every 5 m: within 1e-4 m (the pieces' heading is
+ * exact at every node and each piece's end within ~1e-7 m of the curve,
+ * so the chain drifts by sums of those: measured 4.1e-5 m at 920 m; a
+ * wrong offset, station map or heading is centimetres to metres off) */
+TEST(odr_lane_centre_follows_offset)
+{
+    const vd_road_ext *e = country_lane(-1);
+    if (!e)
+        return;
+    vd_road_params p;
+    memset(&p, 0, sizeof p);
+    p.mu = 0.7;
+    p.ext = e;
+    static vd_road r;
+    CHECK(vd_road_init(&r, &p) == VD_OK);
+    double worst = 0.0, L = r.s0[r.n];
+    for (double s = 0.0; s <= L; s += 5.0) {
+        double x, y, h, k, rx, ry, rz, rh, rk, sup, w;
+        vd_road_point(&r, s, 0.0, &x, &y, &h, &k);
+        double sr = vd_road_ext_ref_station(e, s);
+        vd_road_ext_reference(e, sr, &rx, &ry, &rz, &rh, &rk, &sup, &w);
+        double ex = rx + 1.625 * sin(rh), ey = ry - 1.625 * cos(rh);
+        worst = fmax(worst, hypot(x - ex, y - ey));
+        CHECK_NEAR(x, ex, 1e-4);
+        CHECK_NEAR(y, ey, 1e-4);
+    }
+    printf("  lane -1 against the exact offset: worst %.3g m over %.0f m\n", worst, L);
+    vd_road_free(&r);
+}
+
+/* Friction by the lane a point is on, edges from the driving lanes, height
+ * from elevation + t tan(superelevation) */
+TEST(odr_surface_friction_edges)
+{
+    const vd_road_ext *e = country_lane(-1);
+    if (!e)
+        return;
+    vd_road_params p;
+    memset(&p, 0, sizeof p);
+    p.mu = 0.7;
+    p.ext = e;
+    static vd_road r;
+    CHECK(vd_road_init(&r, &p) == VD_OK);
+    double s = 270.0, x, y, h, k, z, n[3], mu, ls, lo;
+    int hint = 0;
+    double offs[] = {0.0, -2.0, 2.0, 5.0, -3.0}, mus[] = {0.95, 0.6, 0.95, 0.6, 0.7};
+    for (int i = 0; i < 5; i++) { /* own lane, shoulder, other lane, far shoulder, off */
+        vd_road_point(&r, s, offs[i], &x, &y, &h, &k);
+        vd_road_query(&r, x, y, &hint, &z, n, &mu, &ls, &lo);
+        CHECK_NEAR(mu, mus[i], 0.0);
+        CHECK_NEAR(lo, offs[i], 1e-9);
+    }
+    /* in the left-hander's arc: superelevation -0.04 rad, t = d + r */
+    vd_road_point(&r, s, 0.0, &x, &y, &h, &k);
+    vd_road_query(&r, x, y, &hint, &z, n, &mu, &ls, &lo);
+    double sr = vd_road_ext_ref_station(e, s), rx, ry, rz, rh, rk, sup, w;
+    vd_road_ext_reference(e, sr, &rx, &ry, &rz, &rh, &rk, &sup, &w);
+    CHECK_NEAR(sup, -0.04, 1e-15);
+    CHECK_NEAR(z, rz + (-1.625) * tan(-0.04), 1e-12);
+    CHECK(n[2] > 0.99 && n[2] < 1.0);
+    double el, er;
+    vd_road_edges(&r, s, &el, &er);
+    CHECK_NEAR(el, 3.25 + 1.625, 1e-12);
+    CHECK_NEAR(er, -3.25 + 1.625, 1e-12);
+    vd_road_free(&r);
+}
