@@ -143,8 +143,11 @@ static int load_road(const road_args *a, vd_road_params *rp)
         rp->half_width = 1e4;
         vd_status st = vd_odr_load(a->file, NULL, 0, a->road ? a->road : "",
                                    a->has_lane ? a->lane : 0, &rp->ext, &err, note, sizeof note);
-        if (note[0])
-            fprintf(stderr, "vdtest road: note: %s\n", note);
+        for (char *l = note, *nl; l && *l; l = nl) { /* a note a line */
+            nl = strchr(l, '\n');
+            fprintf(stderr, "vdtest road: note: %.*s\n", nl ? (int)(nl - l) : (int)strlen(l), l);
+            nl = nl ? nl + 1 : NULL;
+        }
         if (st != VD_OK)
             vd_print_error(&err);
         return st == VD_OK ? 0 : vd_exit_code(st);

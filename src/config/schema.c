@@ -1099,8 +1099,11 @@ static void check_opendrive(cfg_binder *b, const cfg_node *root, vd_scenario *sc
     memset(&err, 0, sizeof err);
     vd_status st = vd_odr_load(rp->opendrive, data, len, rp->odr_road, rp->odr_lane, &rp->ext,
                                &err, note, sizeof note);
-    if (note[0])
-        fprintf(stderr, "vdtest: note: %s\n", note);
+    for (char *l = note, *nl; l && *l; l = nl) { /* a note a line */
+        nl = strchr(l, '\n');
+        fprintf(stderr, "vdtest: note: %.*s\n", nl ? (int)(nl - l) : (int)strlen(l), l);
+        nl = nl ? nl + 1 : NULL;
+    }
     if (st == VD_OK)
         return;
     const cfg_entry *ek = cfg_map_find(rm, "road");
