@@ -220,14 +220,15 @@ static vd_status step_once(vd_model *m, vd_man_run *mr, vd_ctl_chain *chain, lon
 
 /* One simulation of sc; traced: write the trace and course opt asks for;
  * scratch reaches the maneuver's hooks (a procedure's). */
-/* where the car starts: a YAML road's at the origin heading +X (its start
- * is the scenario's to place), an OpenDRIVE lane's at the lane's start */
-static void start_pose(const vd_scenario *sc, const vd_road *road, double pose[3])
+/* The model at the start: a YAML road's car at the origin heading +X (its
+ * start is the scenario's to place), an OpenDRIVE lane's at the lane's
+ * start, heading along it. */
+static vd_status start_model(vd_model *m, const vd_vehicle_params *veh, const vd_scenario *sc,
+                             const vd_road *road, vd_error *err)
 {
     int on_lane = sc->road.ext != NULL;
-    pose[0] = on_lane ? road->x0[0] : 0.0;
-    pose[1] = on_lane ? road->y0[0] : 0.0;
-    pose[2] = on_lane ? road->h0[0] : 0.0;
+    return vd_model_init(m, veh, road, on_lane ? road->x0[0] : 0.0, on_lane ? road->y0[0] : 0.0,
+                         on_lane ? road->h0[0] : 0.0, sc->maneuver.initial_speed, err);
 }
 
 static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
@@ -260,10 +261,7 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
         st = vd_error_set(err, VD_ERR_INTERNAL, NULL, 0, 0, "out of memory");
         goto cleanup;
     }
-    double pose[3];
-    start_pose(sc, &road, pose);
-    st = vd_model_init(m, veh, &road, pose[0], pose[1], pose[2], sc->maneuver.initial_speed, err);
-    if (st != VD_OK)
+    if ((st = start_model(m, veh, sc, &road, err)) != VD_OK)
         goto cleanup;
     if ((st = vd_model_check_step(m, dt, err)) != VD_OK) {
         snprintf(res->fail_state, sizeof res->fail_state, "%s", err ? err->msg : "");
