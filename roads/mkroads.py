@@ -198,9 +198,54 @@ def country():
             + "  </road>\n</OpenDRIVE>\n")
 
 
+def lanes_2x35(pred=None, succ=None):
+    """lane 1 and lane -1, 3.5 m driving, lane links to the same ids"""
+    def link(i):
+        p = '<predecessor id="%d"/>' % i if pred else ""
+        q = '<successor id="%d"/>' % (succ * i) if succ else ""
+        return "<link>%s%s</link>" % (p, q) if (p or q) else ""
+    return ("    <lanes>\n      <laneSection s=\"0\">\n"
+            '        <left><lane id="1" type="driving" level="false">%s'
+            '<width sOffset="0" a="3.5" b="0" c="0" d="0"/></lane></left>\n'
+            '        <center><lane id="0" type="none" level="false"/></center>\n'
+            '        <right><lane id="-1" type="driving" level="false">%s'
+            '<width sOffset="0" a="3.5" b="0" c="0" d="0"/></lane></right>\n'
+            "      </laneSection>\n    </lanes>\n") % (link(1), link(-1))
+
+
+def route():
+    """road 1 (a straight) -> junction 100's connecting road 2 (R 100 m,
+    50 m) -> road 3, entered at its end (driven against its s)"""
+    k, L2, L3 = mp.mpf("0.01"), mp.mpf(50), mp.mpf(80)
+    px, py, ph = 100 + mp.sin(k * L2) / k, (1 - mp.cos(k * L2)) / k, k * L2
+    h3 = ph - mp.pi
+    sx, sy = px - L3 * mp.cos(h3), py - L3 * mp.sin(h3)
+    g = '      <geometry s="0" x="%s" y="%s" hdg="%s" length="%s">%s</geometry>\n'
+    return (HEAD % ("Three roads for tests/unit/test_odr.c's route: road 1, junction 100's "
+                    "connecting road 2, road 3 entered at its end.", "route")
+            + '  <road name="a" length="100" id="1" junction="-1">\n'
+            + '    <link><successor elementType="junction" elementId="100"/></link>\n'
+            + "    <planView>\n" + g % (0, 0, 0, 100, "<line/>") + "    </planView>\n"
+            + lanes_2x35() + "  </road>\n"
+            + '  <road name="b" length="50" id="2" junction="100">\n'
+            + '    <link><predecessor elementType="road" elementId="1" contactPoint="end"/>'
+              '<successor elementType="road" elementId="3" contactPoint="end"/></link>\n'
+            + "    <planView>\n" + g % (100, 0, 0, 50, '<arc curvature="0.01"/>')
+            + "    </planView>\n" + lanes_2x35(pred=True, succ=-1) + "  </road>\n"
+            + '  <road name="c" length="80" id="3" junction="-1">\n'
+            + '    <link><successor elementType="junction" elementId="100"/></link>\n'
+            + "    <planView>\n" + g % (f17(sx), f17(sy), f17(h3), 80, "<line/>")
+            + "    </planView>\n" + lanes_2x35() + "  </road>\n"
+            + '  <junction id="100" name="j"><connection id="0" incomingRoad="1" '
+              'connectingRoad="2" contactPoint="start"/></junction>\n'
+            + "</OpenDRIVE>\n")
+
+
 if __name__ == "__main__":
     with open(os.path.join(HERE, "country-road.xodr"), "w") as f:
         f.write(country())
     os.makedirs(os.path.join(HERE, "..", "tests", "data", "road"), exist_ok=True)
     with open(os.path.join(HERE, "..", "tests", "data", "road", "pair-course.xodr"), "w") as f:
         f.write(pair())
+    with open(os.path.join(HERE, "..", "tests", "data", "road", "route.xodr"), "w") as f:
+        f.write(route())

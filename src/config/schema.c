@@ -975,6 +975,34 @@ static void bind_opendrive(cfg_binder *b, const cfg_key *k, cfg_node *n, void *b
     }
 }
 
+/* road.route: road ids in driving order, kept in odr_road joined by
+ * newlines (vd_odr_load's route form) */
+static void bind_route(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base, const char *path)
+{
+    (void)k;
+    vd_road_params *r = base;
+    if (cfg_expect_seq(b, n, path, "of road ids [ID, ID, ...]") != 0)
+        return;
+    if (n->n < 2) {
+        cfg_bind_error(b, n, "%s: a route joins two roads or more (one road: road.road)", path);
+        return;
+    }
+    size_t o = 0;
+    for (int i = 0; i < n->n; i++) {
+        cfg_node *v = n->e[i].val;
+        v->bound = 1;
+        if (v->kind != CFG_SCALAR || v->len == 0 || memchr(v->text, '\n', v->len) ||
+            memchr(v->text, '\0', v->len) || o + v->len + 2 > sizeof r->odr_road) {
+            cfg_bind_error(b, v, "%s: expected a road id (the route at most %zu characters)",
+                           path, sizeof r->odr_road - 2);
+            return;
+        }
+        memcpy(r->odr_road + o, v->text, v->len);
+        o += v->len;
+        r->odr_road[o++] = i + 1 < n->n ? '\n' : '\0';
+    }
+}
+
 static const cfg_key road_keys[] = {
     DMU(RP, mu,
         "friction outside the zones: a value in (0, 3] or dry (1.0), wet (0.7), snow (0.3), icy (0.1)"),
@@ -1016,6 +1044,12 @@ static const cfg_key road_keys[] = {
      .off = offsetof(RP, odr_road),
      .size = sizeof(((RP *)0)->odr_road),
      .doc = "with opendrive: the road's id (default: the file's only road)"},
+    {.name = "route",
+     .kind = K_CUSTOM,
+     .fn = bind_route,
+     .doc = "with opendrive, instead of road: the road ids in driving order, each joined to the "
+            "next by their links (a junction's connecting road by its id); lane is the first "
+            "road's"},
     {.name = "lane",
      .kind = K_INT,
      .off = offsetof(RP, odr_lane),
@@ -1075,6 +1109,11 @@ static void check_opendrive(cfg_binder *b, const cfg_node *root, vd_scenario *sc
     const cfg_entry *eo = rm ? cfg_map_find(rm, "opendrive") : NULL;
     if (!eo || !rp->opendrive[0])
         return;
+    const cfg_entry *eroad = cfg_map_find(rm, "road"), *eroute = cfg_map_find(rm, "route");
+    if (eroad && eroute) {
+        cfg_bind_error(b, eroute->key, "road.route: give road.road or road.route, not both");
+        return;
+    }
     static const char *const replaced[] = {"centerline", "start",      "grade",
                                            "crossfall",  "half_width", "friction_zones",
                                            "bumps",      "closed",     NULL};
@@ -1106,9 +1145,10 @@ static void check_opendrive(cfg_binder *b, const cfg_node *root, vd_scenario *sc
     }
     if (st == VD_OK)
         return;
-    const cfg_entry *ek = cfg_map_find(rm, "road");
     if (err.file[0] == '\0') { /* the road is not in the file */
-        cfg_bind_error(b, ek ? ek->val : eo->val, "road.road: %s", err.msg);
+        const cfg_entry *ek = eroad ? eroad : eroute;
+        cfg_bind_error(b, ek ? ek->val : eo->val, "road.%s: %s", eroute ? "route" : "road",
+                       err.msg);
         return;
     }
     if (st == VD_ERR_IO) {

@@ -233,6 +233,28 @@ static int drivable_type(const char *t)
     return 0;
 }
 
+static int lane_link(prs *p, const xmlNode *k, int *has, int *id)
+{
+    double v;
+    if (!k)
+        return 0;
+    if (num(p, k, "id", 1, 0, &v))
+        return -1;
+    if (v != floor(v) || fabs(v) > 1000)
+        return fail(p, k, "<%s>: id must be a whole number", (const char *)k->name, "");
+    *has = 1;
+    *id = (int)v;
+    return 0;
+}
+
+static int lane_links(prs *p, const xmlNode *lk, odr_lane *l)
+{
+    return lane_link(p, child(lk, "predecessor"), &l->has_pred, &l->pred) ||
+                   lane_link(p, child(lk, "successor"), &l->has_succ, &l->succ)
+               ? -1
+               : 0;
+}
+
 static int lane(prs *p, const xmlNode *ln, odr_lane *l)
 {
     double id;
@@ -252,8 +274,10 @@ static int lane(prs *p, const xmlNode *ln, odr_lane *l)
         return -1;
     int nm = count(ln, "material");
     l->mat = nm ? calloc((size_t)nm, sizeof *l->mat) : NULL;
+    if (lane_links(p, child(ln, "link"), l))
+        return -1;
     for (const xmlNode *k = ln->children; k; k = k->next) {
-        if (k->type != XML_ELEMENT_NODE || is(k, "width"))
+        if (k->type != XML_ELEMENT_NODE || is(k, "width") || is(k, "link"))
             continue;
         if (!is(k, "material")) {
             ignore(p, k);
@@ -343,17 +367,42 @@ static int profiles(prs *p, const xmlNode *rn, odr_road *rd)
     return 0;
 }
 
+static int road_link(prs *p, const xmlNode *k, odr_link *lk)
+{
+    char t[64], c[64];
+    if (!k)
+        return 0;
+    lk->line = line_of(k);
+    str(k, "elementType", t, sizeof t);
+    str(k, "elementId", lk->id, sizeof lk->id);
+    str(k, "contactPoint", c, sizeof c);
+    lk->kind = strcmp(t, "road") == 0 ? 1 : strcmp(t, "junction") == 0 ? 2 : 0;
+    if (!lk->kind)
+        return fail(p, k, "<%s>: elementType '%s' is neither road nor junction",
+                    (const char *)k->name, t);
+    lk->contact = strcmp(c, "start") == 0 ? 0 : strcmp(c, "end") == 0 ? 1 : -1;
+    if (c[0] && lk->contact < 0)
+        return fail(p, k, "<%s>: contactPoint '%s' is neither start nor end",
+                    (const char *)k->name, c);
+    return 0;
+}
+
 static int road(prs *p, const xmlNode *rn, odr_road *rd)
 {
     rd->line = line_of(rn);
     str(rn, "id", rd->id, sizeof rd->id);
+    str(rn, "junction", rd->junction, sizeof rd->junction);
+    const xmlNode *lk = child(rn, "link");
+    if (road_link(p, child(lk, "predecessor"), &rd->pred) ||
+        road_link(p, child(lk, "successor"), &rd->succ))
+        return -1;
     if (num(p, rn, "length", 1, 0, &rd->length))
         return -1;
     if (!(rd->length > 0.0))
         return fail(p, rn, "road '%s': length must be > 0", rd->id, "");
     for (const xmlNode *k = rn->children; k; k = k->next)
         if (k->type == XML_ELEMENT_NODE && !is(k, "planView") && !is(k, "lanes") &&
-            !is(k, "elevationProfile") && !is(k, "lateralProfile"))
+            !is(k, "elevationProfile") && !is(k, "lateralProfile") && !is(k, "link"))
             ignore(p, k);
     if (plan_view(p, child(rn, "planView"), rd) || profiles(p, rn, rd) ||
         lanes(p, child(rn, "lanes"), rd))

@@ -37,6 +37,7 @@ typedef struct odr_material {
 
 typedef struct odr_lane {
     int id, drivable, line;
+    int has_pred, pred, has_succ, succ; /* lane links: the lane before and after */
     odr_polys width;
     int nmat;
     odr_material *mat;
@@ -48,8 +49,18 @@ typedef struct odr_section {
     odr_lane *lane;
 } odr_section;
 
+/* a road's link at one end: to a road (its contact point) or a junction */
+typedef struct odr_link {
+    int kind;    /* 0 none, 1 road, 2 junction */
+    int contact; /* a road: 0 start, 1 end (-1 not given) */
+    char id[256];
+    int line;
+} odr_link;
+
 typedef struct odr_road {
     char id[256];
+    char junction[256]; /* "-1" or "": not a junction's connecting road */
+    odr_link pred, succ;
     int line;
     double length;
     int ngeo;

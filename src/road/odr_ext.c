@@ -47,14 +47,25 @@
 #define TOL_HDG 1e-9   /* [rad] */
 #define GAP_ERROR 0.1  /* beyond: the road is not continuous, an error [m] */
 
+/* what a driven segment covers: reference stations rs -> re (decreasing
+ * when the road is driven backwards) of road `road` (index in the file),
+ * its lane, its direction (+1 along s, -1 against) */
+typedef struct seg_map {
+    double rs, re;
+    int road, lane, dir;
+} seg_map;
+
 struct vd_road_ext {
     char name[1024], road[256];
-    int lane;
+    int key_lane; /* the lane asked for (the cache's key) */
+    int lane;     /* while building: the lane on the road being added (then: the first's) */
     odr_file f;
-    const odr_road *rd;
+    const odr_road *rd; /* while building: the road being added (then: the first) */
+    int dir, ri;        /* while building: its direction and index */
     int nseg, cap;
     vd_road_segment *seg;
-    double *ls, *rs, *re; /* lane station at each start (ls[nseg] = total); reference range */
+    double *ls;  /* lane station at each start (ls[nseg] = total) */
+    seg_map *sm; /* [nseg] */
     double x0, y0, h0;
     struct vd_road_ext *next;
 };
@@ -117,21 +128,17 @@ static int add_seg(vd_road_ext *e, vd_segment_type ty, double len, double k0, do
         double *a = realloc(e->ls, (size_t)(cap + 1) * sizeof *a);
         if (a)
             e->ls = a;
-        double *b = realloc(e->rs, (size_t)cap * sizeof *b);
-        if (b)
-            e->rs = b;
-        double *c = realloc(e->re, (size_t)cap * sizeof *c);
-        if (c)
-            e->re = c;
-        if (!s || !a || !b || !c)
+        seg_map *m = realloc(e->sm, (size_t)cap * sizeof *m);
+        if (m)
+            e->sm = m;
+        if (!s || !a || !m)
             return -1;
         e->cap = cap;
     }
     if (e->nseg == 0)
         e->ls[0] = 0.0;
     e->seg[e->nseg] = (vd_road_segment){ty, len, k0, k1};
-    e->rs[e->nseg] = rs;
-    e->re[e->nseg] = re;
+    e->sm[e->nseg] = (seg_map){rs, re, e->ri, e->lane, e->dir};
     e->ls[e->nseg + 1] = e->ls[e->nseg] + len;
     e->nseg++;
     return 0;
@@ -268,12 +275,27 @@ static int fit_record(vd_road_ext *e, const odr_geo *g, const double *nd, int n,
         if (j + 1 < n)
             L[j] = lane_len(e->rd, g, e->lane, nd[j], nd[j + 1]);
     }
+    if (e->dir < 0) { /* driven backwards: the nodes from the end, headings turned */
+        for (int j = 0; j < n / 2; j++) {
+            double t = H[j];
+            H[j] = H[n - 1 - j];
+            H[n - 1 - j] = t;
+        }
+        for (int j = 0; j < (n - 1) / 2; j++) {
+            double t = L[j];
+            L[j] = L[n - 2 - j];
+            L[n - 2 - j] = t;
+        }
+        for (int j = 0; j < n; j++)
+            H[j] += VD_PI;
+    }
     int rc = 0;
     for (int j = 0; j + 1 < n && rc == 0; j++) {
         double kj = j == 0 ? (H[1] - H[0]) / L[0] : (H[j + 1] - H[j - 1]) / (L[j - 1] + L[j]);
         double k1 = 2.0 * (H[j + 1] - H[j]) / L[j] - kj;
+        int a = e->dir < 0 ? n - 1 - j : j, b = e->dir < 0 ? n - 2 - j : j + 1;
         if (L[j] > 0.0)
-            rc = add_seg(e, VD_SEG_CLOTHOID, L[j], kj, k1, nd[j], nd[j + 1]);
+            rc = add_seg(e, VD_SEG_CLOTHOID, L[j], kj, k1, nd[a], nd[b]);
     }
     free(H);
     if (rc)
@@ -295,7 +317,9 @@ static int record(vd_road_ext *e, const odr_geo *g, vd_error *err)
         double k0 = g->kind == ODR_LINE ? 0.0 : g->k0, k1 = g->kind == ODR_LINE ? 0.0 : g->k1;
         if (ty == VD_SEG_ARC && k0 == 0.0)
             ty = VD_SEG_LINE;
-        if (add_seg(e, ty, g->len, k0, k1, g->s, g->s + g->len))
+        int fw = e->dir > 0; /* backwards: from the end, curvatures turned */
+        if (add_seg(e, ty, g->len, fw ? k0 : -k1, fw ? k1 : -k0, fw ? g->s : g->s + g->len,
+                    fw ? g->s + g->len : g->s))
             return vd_error_set(err, VD_ERR_INTERNAL, e->name, 0, 0, "out of memory"), -1;
         return 0;
     }
@@ -386,14 +410,27 @@ static void ext_free(vd_road_ext *e)
     odr_file_free(&e->f);
     free(e->seg);
     free(e->ls);
-    free(e->rs);
-    free(e->re);
+    free(e->sm);
     free(e);
 }
 
-static int build(vd_road_ext *e, const char *road, vd_error *err, char *note, size_t nn)
+static int find_road(const odr_file *f, const char *id)
 {
-    if (pick_road(e, road, err) || check_lane(e, err))
+    for (int i = 0; i < f->nroad; i++)
+        if (strcmp(f->road[i].id, id) == 0)
+            return i;
+    return -1;
+}
+
+/* a road ri driven in direction dir on lane: its checks and segments */
+static int add_road(vd_road_ext *e, int ri, int dir, int lane, vd_error *err, char *note,
+                    size_t nn)
+{
+    e->ri = ri;
+    e->rd = &e->f.road[ri];
+    e->dir = dir;
+    e->lane = lane;
+    if (check_lane(e, err))
         return -1;
     char st[600] = "";
     if (check_starts(e, err, st, sizeof st))
@@ -402,9 +439,103 @@ static int build(vd_road_ext *e, const char *road, vd_error *err, char *note, si
         size_t o = strlen(note);
         snprintf(note + o, nn - o, "%s%s", o ? "\n" : "", st);
     }
-    for (int i = 0; i < e->rd->ngeo; i++)
-        if (record(e, &e->rd->geo[i], err))
+    int n = e->rd->ngeo;
+    for (int i = 0; i < n; i++)
+        if (record(e, &e->rd->geo[dir > 0 ? i : n - 1 - i], err))
             return -1;
+    return 0;
+}
+
+static int link_names(const odr_link *l, const odr_road *r)
+{
+    return l->kind == 1 && strcmp(l->id, r->id) == 0;
+}
+
+/* the direction of b entered from a (left in direction da): +1 at b's
+ * start, -1 at its end; 0 (err set) when they are not linked */
+static int next_dir(const vd_road_ext *e, const odr_road *a, int da, const odr_road *b,
+                    vd_error *err)
+{
+    const odr_link *out = da > 0 ? &a->succ : &a->pred;
+    if (out->kind == 1 && strcmp(out->id, b->id) == 0 && out->contact >= 0)
+        return out->contact == 0 ? 1 : -1;
+    int via = out->kind == 1 ? strcmp(out->id, b->id) == 0
+                             : out->kind == 2 && strcmp(out->id, b->junction) == 0;
+    if (via && link_names(&b->pred, a))
+        return 1;
+    if (via && link_names(&b->succ, a))
+        return -1;
+    vd_error_set(err, VD_ERR_INPUT, e->name, out->kind ? out->line : a->line, 1,
+                 "route: road '%s' does not lead to road '%s' at its %s (its %s link: %s '%s'%s)",
+                 a->id, b->id, da > 0 ? "end" : "start", da > 0 ? "successor" : "predecessor",
+                 out->kind == 1   ? "road"
+                 : out->kind == 2 ? "junction"
+                                  : "none",
+                 out->id,
+                 out->kind == 2 ? ", of which it is no connecting road linked back" : "");
+    return 0;
+}
+
+/* the lane on b continuing lane la of a: b's lane linked to it, else a's
+ * lane's link, else the same side of the driver */
+static int next_lane(const odr_road *a, int da, int la, const odr_road *b, int db)
+{
+    const odr_section *bs = &b->sec[db > 0 ? 0 : b->nsec - 1];
+    for (int i = 0; i < bs->nlane; i++) {
+        const odr_lane *l = &bs->lane[i];
+        if (db > 0 ? l->has_pred && l->pred == la : l->has_succ && l->succ == la)
+            return l->id;
+    }
+    const odr_section *as = &a->sec[da > 0 ? a->nsec - 1 : 0];
+    const odr_lane *l = odr_lane_find(as, la);
+    if (l && strcmp(a->succ.id, b->id) == 0 && da > 0 && l->has_succ)
+        return l->succ;
+    if (l && strcmp(a->pred.id, b->id) == 0 && da < 0 && l->has_pred)
+        return l->pred;
+    return la * da * db;
+}
+
+static int route(vd_road_ext *e, const char *ids, vd_error *err, char *note, size_t nn)
+{
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", ids);
+    int prev = -1, dir = 1, lane = e->lane;
+    for (char *save = NULL, *id = strtok_r(buf, "\n", &save); id;
+         id = strtok_r(NULL, "\n", &save)) {
+        int ri = find_road(&e->f, id);
+        if (ri < 0)
+            return vd_error_set(err, VD_ERR_INPUT, NULL, 0, 0, "%s has no road '%s' (route)",
+                                e->name, id),
+                   -1;
+        if (prev >= 0) {
+            const odr_road *a = &e->f.road[prev], *b = &e->f.road[ri];
+            int db = next_dir(e, a, dir, b, err);
+            if (!db)
+                return -1;
+            lane = next_lane(a, dir, lane, b, db);
+            dir = db;
+        }
+        if (add_road(e, ri, dir, lane, err, note, nn))
+            return -1;
+        prev = ri;
+    }
+    return 0;
+}
+
+static int build(vd_road_ext *e, const char *road, vd_error *err, char *note, size_t nn)
+{
+    int lane = e->lane;
+    if (strchr(road, '\n')) {
+        if (route(e, road, err, note, nn))
+            return -1;
+    } else if (pick_road(e, road, err) ||
+               add_road(e, (int)(e->rd - e->f.road), 1, lane, err, note, nn)) {
+        return -1;
+    }
+    e->ri = e->sm[0].road;
+    e->rd = &e->f.road[e->ri];
+    e->lane = lane;
+    e->dir = 1;
     const odr_geo *g = &e->rd->geo[0];
     double k, dd, d = lane_d(e->rd, e->lane, g->s, &dd);
     e->h0 = lane_heading(e->rd, g, e->lane, g->s, &k);
@@ -418,7 +549,7 @@ vd_status vd_odr_load(const char *name, const char *data, size_t len, const char
 {
     note[0] = '\0';
     for (vd_road_ext *c = cache; c; c = c->next)
-        if (strcmp(c->name, name) == 0 && strcmp(c->road, road) == 0 && c->lane == lane) {
+        if (strcmp(c->name, name) == 0 && strcmp(c->road, road) == 0 && c->key_lane == lane) {
             *out = c;
             return VD_OK;
         }
@@ -427,7 +558,7 @@ vd_status vd_odr_load(const char *name, const char *data, size_t len, const char
         return vd_error_set(err, VD_ERR_INTERNAL, name, 0, 0, "out of memory");
     snprintf(e->name, sizeof e->name, "%s", name);
     snprintf(e->road, sizeof e->road, "%s", road);
-    e->lane = lane;
+    e->lane = e->key_lane = lane;
     char ign[600];
     vd_status st = odr_parse(name, data, len, &e->f, err, ign, sizeof ign);
     if (st != VD_OK) {
@@ -470,8 +601,15 @@ void odr_ext_start(const vd_road_ext *e, double *x, double *y, double *h)
     *h = e->h0;
 }
 
-/* reference station at lane station s, and ds_ref / ds_lane */
-static double ref_station(const vd_road_ext *e, double s, double *ratio)
+/* the segment at lane station s: its reference station (clamped to its
+ * road), ds_ref / ds_lane, and its road, lane and direction */
+typedef struct at {
+    double sr, ratio;
+    const odr_road *rd;
+    int lane, dir;
+} at;
+
+static at locate_seg(const vd_road_ext *e, double s)
 {
     int lo = 0, hi = e->nseg - 1;
     while (lo < hi) {
@@ -481,15 +619,24 @@ static double ref_station(const vd_road_ext *e, double s, double *ratio)
         else
             hi = mid - 1;
     }
+    const seg_map *m = &e->sm[lo];
     double L = e->ls[lo + 1] - e->ls[lo];
-    *ratio = L > 0.0 ? (e->re[lo] - e->rs[lo]) / L : 1.0;
-    double r = e->rs[lo] + (s - e->ls[lo]) * *ratio;
-    return r < 0.0 ? 0.0 : r > e->rd->length ? e->rd->length : r;
+    at a = {0.0, L > 0.0 ? (m->re - m->rs) / L : (double)m->dir, &e->f.road[m->road], m->lane,
+            m->dir};
+    double r = m->rs + (s - e->ls[lo]) * a.ratio;
+    a.sr = r < 0.0 ? 0.0 : r > a.rd->length ? a.rd->length : r;
+    return a;
 }
 
-static double friction(const vd_road_ext *e, double mu0, double s, double t)
+static double ref_station(const vd_road_ext *e, double s, double *ratio)
 {
-    const odr_road *rd = e->rd;
+    at a = locate_seg(e, s);
+    *ratio = a.ratio;
+    return a.sr;
+}
+
+static double friction(const odr_road *rd, double mu0, double s, double t)
+{
     const odr_section *sec = &rd->sec[odr_section_at(rd, s)];
     double a = odr_polys_eval(&rd->offset, s, NULL), edge = a;
     int sg = t >= a ? 1 : -1;
@@ -511,43 +658,47 @@ static double friction(const vd_road_ext *e, double mu0, double s, double t)
 void odr_ext_surface(const vd_road_ext *e, double mu0, double s, double r, double k, double c,
                      double sn, double *h, double n[3], double *mu)
 {
-    double ratio, sr = ref_station(e, s, &ratio), dd, d = lane_d(e->rd, e->lane, sr, &dd);
-    double t = d + r, dz0, z0 = odr_polys_eval(&e->rd->elev, sr, &dz0);
-    double dth, th = odr_polys_eval(&e->rd->super, sr, &dth), ta = tan(th);
-    double zr = ta, zs = (dz0 + t * dth * (1.0 + ta * ta) + ta * dd) * ratio;
+    at a = locate_seg(e, s);
+    double dd, d = lane_d(a.rd, a.lane, a.sr, &dd);
+    double t = d + a.dir * r, dz0, z0 = odr_polys_eval(&a.rd->elev, a.sr, &dz0);
+    double dth, th = odr_polys_eval(&a.rd->super, a.sr, &dth), ta = tan(th);
+    double zr = a.dir * ta, zs = (dz0 + t * dth * (1.0 + ta * ta) + ta * dd) * a.ratio;
     double m = 1.0 - k * r;
     m = m > 1e-3 ? m : 1e-3;
-    double a = zs / m;
-    double gx = a * c - zr * sn, gy = a * sn + zr * c;
+    double q = zs / m;
+    double gx = q * c - zr * sn, gy = q * sn + zr * c;
     double inv = 1.0 / sqrt(gx * gx + gy * gy + 1.0);
     *h = z0 + t * ta;
     n[0] = -gx * inv;
     n[1] = -gy * inv;
     n[2] = inv;
-    *mu = friction(e, mu0, sr, t);
+    *mu = friction(a.rd, mu0, a.sr, t);
 }
 
 void odr_ext_edges(const vd_road_ext *e, double s, double *left, double *right)
 {
-    double ratio, sr = ref_station(e, s, &ratio), dd, d = lane_d(e->rd, e->lane, sr, &dd);
-    const odr_section *sec = &e->rd->sec[odr_section_at(e->rd, sr)];
-    *left = border(e->rd, sec, sr, outer_drivable(sec, 1)) - d;
-    *right = border(e->rd, sec, sr, outer_drivable(sec, -1)) - d;
+    at a = locate_seg(e, s);
+    double dd, d = lane_d(a.rd, a.lane, a.sr, &dd);
+    const odr_section *sec = &a.rd->sec[odr_section_at(a.rd, a.sr)];
+    double tl = border(a.rd, sec, a.sr, outer_drivable(sec, 1)) - d;
+    double tr = border(a.rd, sec, a.sr, outer_drivable(sec, -1)) - d;
+    *left = a.dir > 0 ? tl : -tr;
+    *right = a.dir > 0 ? tr : -tl;
 }
 
 void vd_road_ext_profile(const vd_road_ext *e, double s, double *z, double *superelevation,
                          double *width)
 {
-    double ratio, sr = ref_station(e, s, &ratio);
-    const odr_section *sec = &e->rd->sec[odr_section_at(e->rd, sr)];
-    *z = odr_polys_eval(&e->rd->elev, sr, NULL);
-    *superelevation = odr_polys_eval(&e->rd->super, sr, NULL);
-    if (e->lane != 0) {
-        *width = odr_lane_width(sec, odr_lane_find(sec, e->lane), sr);
+    at a = locate_seg(e, s);
+    const odr_section *sec = &a.rd->sec[odr_section_at(a.rd, a.sr)];
+    *z = odr_polys_eval(&a.rd->elev, a.sr, NULL);
+    *superelevation = a.dir * odr_polys_eval(&a.rd->super, a.sr, NULL);
+    if (a.lane != 0) {
+        *width = odr_lane_width(sec, odr_lane_find(sec, a.lane), a.sr);
         return;
     }
-    *width = border(e->rd, sec, sr, outer_drivable(sec, 1)) -
-             border(e->rd, sec, sr, outer_drivable(sec, -1));
+    *width = border(a.rd, sec, a.sr, outer_drivable(sec, 1)) -
+             border(a.rd, sec, a.sr, outer_drivable(sec, -1));
 }
 
 double vd_road_ext_ref_station(const vd_road_ext *e, double s)

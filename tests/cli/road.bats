@@ -160,3 +160,17 @@ bad_scenario() {
     [ "$status" -eq 2 ]
     grep -q "road.half_width cannot go with it" <<<"$stderr"
 }
+
+@test "a route through a junction: road 1, the connecting road 2, road 3 against its s" {
+    run --separate-stderr "$VDTEST" run tests/data/road/route.yaml -o out
+    [ "$status" -eq 0 ]
+    # 200 m of the 230.9 m route (18 s at 40 km/h), on the lane (|r| small),
+    # well into road 3 (it starts at X = 100 + 100 sin 0.5 = 147.9 m)
+    tail -1 out/trace.csv | awk -F, '{ exit !($2 > 195 && $3 < 0.1 && $3 > -0.1 && $4 > 190) }'
+    run --separate-stderr "$VDTEST" run tests/data/road/route.yaml --set 'road.route=["1", "3"]' -o out2
+    [ "$status" -eq 2 ]
+    grep -q "route.xodr:7:1: route: road '1' does not lead to road '3' at its end" <<<"$stderr"
+    run --separate-stderr "$VDTEST" run tests/data/road/route.yaml --set 'road.route=["1", "9"]' -o out2
+    [ "$status" -eq 2 ]
+    grep -q "road.route: .*has no road '9' (route)" <<<"$stderr"
+}

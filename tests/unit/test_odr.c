@@ -285,3 +285,49 @@ TEST(odr_surface_friction_edges)
     CHECK_NEAR(er, -3.25 + 1.625, 1e-12);
     vd_road_free(&r);
 }
+
+/* A route through a junction (tests/data/road/route.xodr): road 1 (100 m
+ * straight), junction 100's connecting road 2 (an arc, R 100 m, 50 m),
+ * road 3 entered at its end and driven against its s. Lane -1 continues
+ * by the lane links onto road 2's lane -1 and, road 3 being reversed, its
+ * lane +1. Closed forms: lane -1 on the arc is an arc of radius 101.75 m
+ * (length 50 (1 + 0.0175)), so the route is 100 + 50.875 + 80 m long and
+ * ends 1.75 m right (driver's view) of road 3's start, heading 0.5 rad. */
+TEST(odr_route_through_junction)
+{
+    char path[1024], note[1400];
+    vd_error err;
+    const vd_road_ext *e = NULL;
+    snprintf(path, sizeof path, "%s/tests/data/road/route.xodr", vd_test_srcdir());
+    vd_status st = vd_odr_load(path, NULL, 0, "1\n2\n3", -1, &e, &err, note, sizeof note);
+    CHECK_MSG(st == VD_OK, "%s:%d: %s", err.file, err.line, err.msg);
+    if (st != VD_OK)
+        return;
+    vd_road_params p;
+    memset(&p, 0, sizeof p);
+    p.mu = 1.0;
+    p.ext = e;
+    static vd_road r;
+    CHECK(vd_road_init(&r, &p) == VD_OK);
+    double L = r.s0[r.n];
+    CHECK_NEAR(L, 100.0 + 50.875 + 80.0, 1e-9); /* Gauss-Legendre of a constant speed */
+    double x, y, h, k;
+    vd_road_point(&r, L, 0.0, &x, &y, &h, &k);
+    double px = 100.0 + sin(0.5) / 0.01, py = (1.0 - cos(0.5)) / 0.01; /* road 2's end */
+    double sx = px + 80.0 * cos(0.5), sy = py + 80.0 * sin(0.5);       /* road 3's start */
+    /* the heading is exact at every node; positions within ~1e-7 m a piece */
+    CHECK_NEAR(x, sx + 1.75 * sin(0.5), 1e-6);
+    CHECK_NEAR(y, sy - 1.75 * cos(0.5), 1e-6);
+    CHECK_NEAR(h, 0.5, 1e-12);
+    /* on road 3's lane +1: the edges are its outer border (1.75 m to the
+     * driver's right) and road 3's lane -1's (5.25 m to the left) */
+    double el, er;
+    vd_road_edges(&r, L - 40.0, &el, &er);
+    CHECK_NEAR(el, 5.25, 1e-12);
+    CHECK_NEAR(er, -1.75, 1e-12);
+    vd_road_free(&r);
+    /* not linked: 1 -> 3 */
+    st = vd_odr_load(path, NULL, 0, "1\n3", -1, &e, &err, note, sizeof note);
+    CHECK(st == VD_ERR_INPUT);
+    CHECK(strstr(err.msg, "road '1' does not lead to road '3' at its end") != NULL);
+}
