@@ -77,11 +77,13 @@ typedef struct vd_road_params {
     int closed;
     /* OpenDRIVE (YAML road.opendrive, road.road, road.lane): the file
      * (resolved against the scenario), the road id ("" = the file's only
-     * road), the lane id (+ left, - right of the reference line). When ext
+     * road) or the route, the lane id (+ left, - right of the reference
+     * line; on a route, the first road's). When ext
      * is set it replaces centerline, start, grade, crossfall, half_width
      * and friction_zones (the loader refuses those next to opendrive). */
     char opendrive[1024];
     char odr_road[256];
+    char odr_route[256]; /* YAML road.route: the ids joined by newlines ("" none) */
     int odr_lane;
     const vd_road_ext *ext;
 } vd_road_params;

@@ -233,6 +233,24 @@ static void walk_records(walk *w, const vd_key *k, const void *base, const char 
 }
 
 /* ---- the scenario's own keys (bound by functions of schema.c) --------------------- */
+static void walk_route(walk *w, const vd_road_params *r, const char *path, const cfg_node *n)
+{
+    char v[600];
+    size_t o = 0;
+    v[o++] = '[';
+    for (const char *c = r->odr_route; *c && o + 3 < sizeof v; c++) {
+        if (*c == '\n') {
+            v[o++] = ',';
+            v[o++] = ' ';
+        } else {
+            v[o++] = *c;
+        }
+    }
+    v[o++] = ']';
+    v[o] = '\0';
+    emit(w, path, v, "", n, 0);
+}
+
 static void walk_centerline(walk *w, const vd_road_params *r, const char *path, const cfg_node *n)
 {
     static const char *const type[] = {"line", "arc", "clothoid"};
@@ -422,6 +440,12 @@ static void walk_custom(walk *w, const vd_key *k, const void *base, const char *
     else if (strcmp(name, "tir") == 0) { /* as written, relative to its file; only when given */
         if (n && n->kind == CFG_SCALAR && !memchr(n->text, '\0', n->len))
             emit(w, path, n->text, "", n, 0);
+    } else if (strcmp(name, "opendrive") == 0) { /* as written, relative to its file */
+        if (n && n->kind == CFG_SCALAR && !memchr(n->text, '\0', n->len))
+            emit(w, path, n->text, "", n, 0);
+    } else if (strcmp(name, "route") == 0) { /* the ids, as odr_route joins them */
+        if (n)
+            walk_route(w, base, path, n);
     } else if (strcmp(name, "mu") == 0)
         emit_num(w, path, *(const double *)at(base, k->off), "", n);
     else if (strcmp(name, "centerline") == 0)

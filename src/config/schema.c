@@ -975,7 +975,7 @@ static void bind_opendrive(cfg_binder *b, const cfg_key *k, cfg_node *n, void *b
     }
 }
 
-/* road.route: road ids in driving order, kept in odr_road joined by
+/* road.route: road ids in driving order, kept in odr_route joined by
  * newlines (vd_odr_load's route form) */
 static void bind_route(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base, const char *path)
 {
@@ -992,14 +992,14 @@ static void bind_route(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base,
         cfg_node *v = n->e[i].val;
         v->bound = 1;
         if (v->kind != CFG_SCALAR || v->len == 0 || memchr(v->text, '\n', v->len) ||
-            memchr(v->text, '\0', v->len) || o + v->len + 2 > sizeof r->odr_road) {
+            memchr(v->text, '\0', v->len) || o + v->len + 2 > sizeof r->odr_route) {
             cfg_bind_error(b, v, "%s: expected a road id (the route at most %zu characters)",
-                           path, sizeof r->odr_road - 2);
+                           path, sizeof r->odr_route - 2);
             return;
         }
-        memcpy(r->odr_road + o, v->text, v->len);
+        memcpy(r->odr_route + o, v->text, v->len);
         o += v->len;
-        r->odr_road[o++] = i + 1 < n->n ? '\n' : '\0';
+        r->odr_route[o++] = i + 1 < n->n ? '\n' : '\0';
     }
 }
 
@@ -1136,8 +1136,9 @@ static void check_opendrive(cfg_binder *b, const cfg_node *root, vd_scenario *sc
     vd_error err;
     char note[1400];
     memset(&err, 0, sizeof err);
-    vd_status st = vd_odr_load(rp->opendrive, data, len, rp->odr_road, rp->odr_lane, &rp->ext,
-                               &err, note, sizeof note);
+    vd_status st = vd_odr_load(rp->opendrive, data, len,
+                               rp->odr_route[0] ? rp->odr_route : rp->odr_road, rp->odr_lane,
+                               &rp->ext, &err, note, sizeof note);
     for (char *l = note, *nl; l && *l; l = nl) { /* a note a line */
         nl = strchr(l, '\n');
         fprintf(stderr, "vdtest: note: %.*s\n", nl ? (int)(nl - l) : (int)strlen(l), l);
