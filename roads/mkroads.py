@@ -128,7 +128,6 @@ def superelevation(recs):
 
 def lanes_country():
     drive = ('            <width sOffset="0" a="3.25" b="0" c="0" d="0"/>\n'
-             '            <roadMark sOffset="0" type="solid" weight="standard" color="white" width="0.12"/>\n'
              '            <material sOffset="0" friction="0.95" surface="asphalt"/>\n')
     shoulder = ('            <width sOffset="0" a="0.75" b="0" c="0" d="0"/>\n'
                 '            <width sOffset="100" a="0.75" b="0" c="%s" d="%s"/>\n'
@@ -145,9 +144,7 @@ def lanes_country():
             '          </lane>\n'
             '          <lane id="1" type="driving" level="false">\n' + drive + '          </lane>\n'
             '        </left>\n'
-            '        <center><lane id="0" type="none" level="false">'
-            '<roadMark sOffset="0" type="broken" weight="standard" color="white" width="0.12"/>'
-            '</lane></center>\n'
+            '        <center><lane id="0" type="none" level="false"/></center>\n'
             '        <right>\n'
             '          <lane id="-1" type="driving" level="false">\n' + drive + '          </lane>\n'
             '          <lane id="-2" type="shoulder" level="false">\n'
@@ -186,15 +183,11 @@ def country():
                     "(elevation 0 -> 9 -> 1 m) and 0.04 rad superelevation in the curves.",
                     "country-road")
             + '  <road name="country road" length="%s" id="10" junction="-1">\n' % f17(L)
-            + '    <link/>\n    <type s="0" type="rural"><speed max="80" unit="km/h"/></type>\n'
+            + '    <link/>\n'
             + "    <planView>\n" + geometry(recs) + "\n" + pp + "\n    </planView>\n"
             + "    <elevationProfile>\n" + polys("elevation", elev) + "\n    </elevationProfile>\n"
             + "    <lateralProfile>\n" + polys("superelevation", sup) + "\n    </lateralProfile>\n"
             + lanes_country()
-            + '    <objects><object id="1" type="pole" s="200" t="-6" zOffset="0" '
-              'orientation="none" length="0.2" width="0.2" height="2"/></objects>\n'
-            + '    <signals><signal id="1" s="140" t="-5" zOffset="2" name="curve ahead" '
-              'dynamic="no" orientation="+" country="DE" type="105" subtype="10"/></signals>\n'
             + "  </road>\n</OpenDRIVE>\n")
 
 

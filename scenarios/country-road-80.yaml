@@ -11,7 +11,7 @@ description: OpenDRIVE country road (clothoids, R 200/150 m, hill, superelevatio
 vehicle: ../vehicles/sedan-1600.yaml
 maneuver:
   type: path
-  initial_speed: 80 km/h     # a rural road's limit (the file's <speed max="80">)
+  initial_speed: 80 km/h     # a rural road's limit
   start_station: 0 m
 driver:
   mode: vedyna

@@ -480,9 +480,25 @@ static void walk_enum(walk *w, const vd_key *k, const void *f, const char *path,
     emit(w, path, name, "", n, 0);
 }
 
+/* road.opendrive, road.road, road.route, road.lane of a road without an
+ * OpenDRIVE file: they mean nothing there, and are not listed (a golden
+ * made before they existed names no parameter changed) */
+static int unused_odr_key(const vd_key *k, const void *base, const char *prefix)
+{
+    static const char *const odr[] = {"opendrive", "road", "route", "lane", NULL};
+    if (strcmp(prefix, "road.") != 0 || ((const vd_road_params *)base)->opendrive[0])
+        return 0;
+    for (int i = 0; odr[i]; i++)
+        if (strcmp(k->name, odr[i]) == 0)
+            return 1;
+    return 0;
+}
+
 static void walk_key(walk *w, const vd_key *k, const void *base, const char *prefix,
                      const cfg_node *node)
 {
+    if (unused_odr_key(k, base, prefix))
+        return;
     char path[512], buf[4096], unit[64];
     snprintf(path, sizeof path, "%s%s", prefix, k->name);
     const cfg_node *n = child(node, k->name);

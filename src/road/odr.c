@@ -467,10 +467,53 @@ static int walk(prs *p, const xmlNode *root, odr_file *f)
     return 0;
 }
 
+/* the file's bytes (read here: libxml2's own reading prints its I/O
+ * warnings); NULL with err set */
+static char *read_file(const char *name, size_t *len, vd_error *err)
+{
+    FILE *fp = fopen(name, "rb");
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    while (fp) {
+        if (n == cap) {
+            char *nb = cap < ((size_t)1 << 30) ? realloc(buf, cap ? 2 * cap : 65536) : NULL;
+            if (!nb)
+                break;
+            buf = nb;
+            cap = cap ? 2 * cap : 65536;
+        }
+        size_t r = fread(buf + n, 1, cap - n, fp);
+        n += r;
+        if (r == 0)
+            break;
+    }
+    int e = errno;
+    if (fp && !ferror(fp) && feof(fp)) {
+        fclose(fp);
+        *len = n;
+        return buf;
+    }
+    if (fp)
+        fclose(fp);
+    free(buf);
+    vd_error_set(err, VD_ERR_IO, name, 0, 0, "cannot read: %s", strerror(e ? e : EIO));
+    return NULL;
+}
+
 vd_status odr_parse(const char *name, const char *data, size_t len, odr_file *f, vd_error *err,
                     char *notes, size_t nnotes)
 {
     memset(f, 0, sizeof *f);
+    if (!data) {
+        char *own = read_file(name, &len, err);
+        if (!own)
+            return VD_ERR_IO;
+        vd_status st = odr_parse(name, own, len, f, err, notes, nnotes);
+        free(own);
+        return st;
+    }
+    if (len > 2147483647u)
+        return vd_error_set(err, VD_ERR_INPUT, name, 0, 0, "too large for an OpenDRIVE file");
     snprintf(f->name, sizeof f->name, "%s", name);
     notes[0] = '\0';
     xmlParserCtxtPtr ctx = xmlNewParserCtxt();
@@ -478,8 +521,7 @@ vd_status odr_parse(const char *name, const char *data, size_t len, odr_file *f,
         return vd_error_set(err, VD_ERR_INTERNAL, name, 0, 0, "out of memory");
     }
     int opt = XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_HUGE;
-    xmlDocPtr doc = data ? xmlCtxtReadMemory(ctx, data, (int)len, name, NULL, opt)
-                         : xmlCtxtReadFile(ctx, name, NULL, opt);
+    xmlDocPtr doc = xmlCtxtReadMemory(ctx, data, (int)len, name, NULL, opt);
     if (!doc) {
         const xmlError *e = xmlCtxtGetLastError(ctx);
         char msg[400];

@@ -1469,18 +1469,20 @@ static void read_env(void)
         rejected_runs_every = legal_runs_every = atoi(t);
 }
 
-/* The .tir files the vehicles name (tires/), copied as they are: they are
- * data, not YAML to mutate (their reader has its own tests). */
-static void copy_tires(const char *src)
+/* The .tir files the vehicles name (tires/) and the .xodr roads the
+ * scenarios name (roads/), copied as they are: they are data, not YAML to
+ * mutate (their readers have their own tests). */
+static void copy_data(const char *src, const char *sub, const char *ext)
 {
-    char *dir = xasprintf("%s/tires", src), *to = xasprintf("%s/tree/tires", scratch);
+    char *dir = xasprintf("%s/%s", src, sub), *to = xasprintf("%s/tree/%s", scratch, sub);
+    size_t el = strlen(ext);
     DIR *d = opendir(dir);
     if (d && mkdir(to, 0755) != 0)
         die("mkdir %s: %s", to, strerror(errno));
     struct dirent *e;
     while (d && (e = readdir(d))) {
         size_t l = strlen(e->d_name), len;
-        if (l <= 4 || strcmp(e->d_name + l - 4, ".tir") != 0)
+        if (l <= el || strcmp(e->d_name + l - el, ext) != 0)
             continue;
         char *from = xasprintf("%s/%s", dir, e->d_name), *dst = xasprintf("%s/%s", to, e->d_name);
         char *data = read_all(from, &len);
@@ -1517,7 +1519,8 @@ static void make_tree(const char *src)
     add_files(src, "vehicles", K_VEHICLE);
     add_files(src, "scenarios", K_SCENARIO);
     add_files(src, "scenarios/sweeps", K_SWEEP);
-    copy_tires(src);
+    copy_data(src, "tires", ".tir");
+    copy_data(src, "roads", ".xodr");
     int have[N_KINDS] = {0};
     for (int i = 0; i < n_files; i++) {
         have[files[i].kind]++;

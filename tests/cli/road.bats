@@ -35,15 +35,25 @@ bad_scenario() {
     awk -F, 'NR > 2 && ($13 > 0.1 || $13 < -0.1) { n++ } END { exit !(n > 100) }' xodr/trace.csv
 }
 
-@test "the country road: lane -1 at 80 km/h, one note for what the file holds and vdtest does not use" {
+@test "the country road: lane -1 at 80 km/h; what a file holds and vdtest does not use: one note" {
     run --separate-stderr "$VDTEST" run scenarios/country-road-80.yaml -o out
     [ "$status" -eq 0 ]
-    [ "$(grep -c 'note:' <<<"$stderr")" -eq 1 ]
-    grep -q 'ignored (vdtest does not use them): .*<objects>.*<signals>.*<roadMark>' <<<"$stderr"
+    ! grep -q 'note:' <<<"$stderr" # the shipped road holds only what vdtest uses
     # on the lane's centre: it starts 1.625 m right of the reference line
     zcat out/trace.csv.gz | awk -F, 'NR == 3 { exit !($5 == -1.625) }'
     # up the hill: the trace's station passes 880 m
     zcat out/trace.csv.gz | tail -1 | awk -F, '{ exit !($2 > 880) }'
+    # signals, objects, road marks, a type record, a junction: named once
+    sed -e 's|</planView>|</planView><type s="0" type="rural"/>|' \
+        -e 's|</lanes>|</lanes><objects><object id="1" s="1" t="0"/></objects><signals><signal id="1" s="1" t="0"/><signal id="2" s="2" t="0"/></signals>|' \
+        -e 's|<material sOffset="0" friction="0.95" surface="asphalt"/>|&<roadMark sOffset="0" type="solid"/>|' \
+        -e 's|</OpenDRIVE>|<junction id="5"/></OpenDRIVE>|' roads/country-road.xodr >roads/more.xodr
+    sed -e 's|../roads/country-road.xodr|../roads/more.xodr|' scenarios/country-road-80.yaml >scenarios/more.yaml
+    run --separate-stderr "$VDTEST" run scenarios/more.yaml -o out2
+    [ "$status" -eq 0 ]
+    [ "$(grep -c 'note:' <<<"$stderr")" -eq 1 ]
+    grep -q '^vdtest: note: roads/more.xodr: ignored (vdtest does not use them): 1 <type>, 1 <objects>, 1 <signals>, 4 <roadMark>, 1 <junction>$' <<<"$stderr"
+    cmp <(zcat out/trace.csv.gz) <(zcat out2/trace.csv.gz) # and nothing else changes
 }
 
 @test "vdtest road: the header, the reference line's stations, the end" {

@@ -6,7 +6,7 @@ setup() {
     : "${VDTEST:?set VDTEST to the vdtest binary (make cli does)}"
     SRC="$(cd "$BATS_TEST_DIRNAME/../.." && pwd)"
     cd "$BATS_TEST_TMPDIR"
-    cp -r "$SRC/scenarios" "$SRC/vehicles" "$SRC/tires" .
+    cp -r "$SRC/scenarios" "$SRC/vehicles" "$SRC/tires" "$SRC/roads" .
 }
 
 @test "every shipped vehicle and scenario validates" {
