@@ -24,7 +24,7 @@ road:
 simulation:
   dt: 1 ms
   duration: 40 s             # 889 m at 80 km/h: to the S at the road's end
-  output_rate: 50 Hz
+  output_rate: 20 Hz         # 800 rows: the curves last 5-10 s
   format: csv.gz
 criteria:
   max_path_error_m: {max: 0.3}
