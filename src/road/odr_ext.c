@@ -9,8 +9,10 @@
  * section break of the record) a line, arc or spiral record becomes one
  * segment of the same kind, length and curvatures: evaluated by road.c's
  * code exactly as a YAML centre line (the same course as YAML and as
- * OpenDRIVE gives the same numbers). Everywhere else (an offset lane; poly3
- * and paramPoly3) the lane centre is sampled from the exact geometry
+ * OpenDRIVE gives the same numbers). Where d is constant over a line or
+ * an arc, its parallel is exact: a line, or an arc of curvature
+ * k / (1 - k d) and length L (1 - k d). Everywhere else (a spiral under an
+ * offset lane, a varying offset; poly3 and paramPoly3) the lane centre is sampled from the exact geometry
  * (odr_geom.c) at nodes at most 1 m and 0.02 rad of turning apart (and at
  * every break of d), and each piece between nodes becomes a clothoid with
  * the exact lane length (8-point Gauss-Legendre of |dP/ds| =
@@ -199,6 +201,22 @@ static double ref_speed(const odr_geo *g)
     return g->kind >= ODR_POLY3 && g->len > 0.0 && g->plen > 0.0 ? g->plen / g->len : 1.0;
 }
 
+/* d constant (value and zero slope) at every metre and break: *d0 */
+static int d_const(const odr_road *rd, int lane, const double *b, int nb, double *d0)
+{
+    double dd;
+    *d0 = lane_d(rd, lane, b[0], &dd);
+    for (int i = 0; i + 1 < nb; i++) {
+        int m = (int)ceil((b[i + 1] - b[i]) / NODE_STEP);
+        for (int j = 0; j <= m; j++) {
+            double s = b[i] + (b[i + 1] - b[i]) * j / (m > 0 ? m : 1);
+            if (lane_d(rd, lane, s, &dd) != *d0 || dd != 0.0)
+                return 0;
+        }
+    }
+    return 1;
+}
+
 static double lane_heading(const odr_road *rd, const odr_geo *g, int lane, double s, double *k)
 {
     double x, y, h, dd, d = lane_d(rd, lane, s, &dd);
@@ -320,6 +338,24 @@ static int record(vd_road_ext *e, const odr_geo *g, vd_error *err)
         int fw = e->dir > 0; /* backwards: from the end, curvatures turned */
         if (add_seg(e, ty, g->len, fw ? k0 : -k1, fw ? k1 : -k0, fw ? g->s : g->s + g->len,
                     fw ? g->s + g->len : g->s))
+            return vd_error_set(err, VD_ERR_INTERNAL, e->name, 0, 0, "out of memory"), -1;
+        return 0;
+    }
+    double d0;
+    if ((g->kind == ODR_LINE || g->kind == ODR_ARC) && d_const(e->rd, e->lane, b, nb, &d0)) {
+        /* a line's or an arc's parallel at a constant offset: a line, or an
+         * arc of curvature k / (1 - k d) and length L (1 - k d) */
+        double k = g->kind == ODR_ARC ? g->k0 : 0.0, m = 1.0 - k * d0;
+        if (!(m > 0.0))
+            return vd_error_set(err, VD_ERR_INPUT, e->name, g->line, 1,
+                                "road '%s': lane %d's centre (%.6g m from the reference line) "
+                                "lies beyond the arc's centre of curvature",
+                                e->rd->id, e->lane, d0),
+                   -1;
+        double kl = e->dir * k / m;
+        int fw = e->dir > 0;
+        if (add_seg(e, k != 0.0 ? VD_SEG_ARC : VD_SEG_LINE, g->len * m, kl, kl,
+                    fw ? g->s : g->s + g->len, fw ? g->s + g->len : g->s))
             return vd_error_set(err, VD_ERR_INTERNAL, e->name, 0, 0, "out of memory"), -1;
         return 0;
     }
