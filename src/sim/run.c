@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "live.h"
 #include "vdtest/control.h"
 #include "vdtest/io.h"
 #include "vdtest/maneuver.h"
@@ -173,9 +174,26 @@ static int switched_off(const vd_scenario *sc, const vd_ctl_spec *s)
     return 0;
 }
 
+/* A scenario's controller into the chain all[0..n): just before the
+ * vehicle's controller its `before:` names (the loader checked it exists;
+ * one switched off keeps its place), else at the end. Returns n + 1. */
+static int place(vd_ctl_spec *all, int n, const vd_ctl_spec *s)
+{
+    int at = n;
+    for (int i = 0; s->before[0] && i < n; i++)
+        if (all[i].origin != VD_CTL_FROM_SCENARIO && strcmp(all[i].name, s->before) == 0) {
+            at = i;
+            break;
+        }
+    memmove(all + at + 1, all + at, (size_t)(n - at) * sizeof *all);
+    all[at] = *s;
+    return n + 1;
+}
+
 /* The run's controller chain (docs/control.md): the vehicle's (its
  * `controllers:` list, or the abs block's PI ABS as maneuver.abs says),
- * then the scenario's, less those its switches turn off. */
+ * then the scenario's (each at the end, or before the vehicle's controller
+ * its `before:` names), less those its switches turn off. */
 static vd_status make_chain(vd_ctl_chain **chain, const vd_scenario *sc,
                             const vd_vehicle_params *veh, const vd_model *m, double dt,
                             vd_error *err)
@@ -184,7 +202,7 @@ static vd_status make_chain(vd_ctl_chain **chain, const vd_scenario *sc,
     int abs_on = sc->maneuver.abs < 0 ? veh->abs.enabled : sc->maneuver.abs;
     int n = vd_ctl_vehicle_specs(veh, abs_on, all, VD_CTL_MAX_CHAIN);
     for (int i = 0; i < sc->controllers.n; i++)
-        all[n++] = sc->controllers.c[i];
+        n = place(all, n, &sc->controllers.c[i]);
     int k = 0;
     for (int i = 0; i < n; i++)
         if (!switched_off(sc, &all[i]) && k < VD_CTL_MAX_CHAIN)
@@ -207,19 +225,80 @@ static void chain_result(const vd_ctl_chain *c, double dt, vd_result *res)
 
 /* Step k (from t = (k - 1) dt): the maneuver's inputs, the controllers'
  * requests into in->ctl, the model's step. */
-static vd_status step_once(vd_model *m, vd_man_run *mr, vd_ctl_chain *chain, long long k,
-                           double dt, vd_vehicle_inputs *in, vd_error *err)
+static vd_status step_once(vd_model *m, vd_man_run *mr, vd_ctl_chain *chain, const vd_live *lv,
+                           long long k, double dt, vd_vehicle_inputs *in, vd_error *err)
 {
     vd_man_run_inputs(mr, (double)(k - 1) * dt, in);
+    if (lv) /* the simulator's driver and forces (docs/udp.md) */
+        vd_live_inputs(lv, m, in);
     vd_status st = vd_ctl_chain_step(chain, m, in, err);
+    if (lv)
+        vd_live_actuators(lv, in);
     if (st == VD_OK)
         st = vd_model_step(m, in, dt, err);
     m->s.t = (double)k * dt; /* no drift of the clock */
     return st;
 }
 
-/* One simulation of sc; traced: write the trace and course opt asks for;
- * scratch reaches the maneuver's hooks (a procedure's). */
+/* The trace's columns: the scenario's list, else the default set. */
+static int trace_columns(const vd_scenario *sc, int *cols)
+{
+    int ncol = 0;
+    if (sc->simulation.n_signals > 0) {
+        for (int i = 0; i < sc->simulation.n_signals && ncol < NSIG; i++)
+            cols[ncol++] = sc->simulation.signals[i];
+    } else {
+        for (int i = 0; i < NSIG; i++)
+            if (signals[i].in_default)
+                cols[ncol++] = i;
+    }
+    return ncol;
+}
+
+/* The start's row (t = 0) into the trace. */
+static vd_status first_row(vd_trace *tr, vd_model *m, const vd_vehicle_inputs *in,
+                           vd_man_run *mr, const int *cols, int ncol, vd_error *err)
+{
+    double all[NSIG], row[NSIG];
+    fill_row(m, in, mr, all);
+    for (int i = 0; i < ncol; i++)
+        row[i] = all[cols[i]];
+    return vd_trace_row(tr, row, err);
+}
+
+/* Live: exchange 0; when it brought the simulator's first packet, the start
+ * is made again under its inputs (its surface, pedals, forces), so that a
+ * simulator's road at another height does not drop the car onto it. */
+static vd_status live_start(vd_live *lv, vd_model *m, vd_vehicle_inputs *in, vd_man_run *mr,
+                            long long nsteps, double dt, vd_error *err)
+{
+    double all[NSIG];
+    fill_row(m, in, mr, all);
+    vd_status st = vd_live_begin(lv, m, nsteps, dt, all, err);
+    if (st != VD_OK || !vd_live_holding(lv))
+        return st;
+    vd_live_inputs(lv, m, in);
+    vd_live_actuators(lv, in);
+    vd_model_equilibrium(m, in);
+    vd_man_run_moved(mr);
+    vd_live_restart_from(lv, m);
+    return VD_OK;
+}
+
+/* The live run's part of step k's end: the exchange when one is due, the
+ * odometer, the deadline. */
+static vd_status live_step(vd_live *lv, vd_model *m, const vd_vehicle_inputs *in, vd_man_run *mr,
+                           long long k, double *all, vd_error *err)
+{
+    vd_status st = VD_OK;
+    if (vd_live_due(lv, k)) {
+        fill_row(m, in, mr, all);
+        st = vd_live_exchange(lv, m, k, all, err);
+    }
+    vd_live_step_done(lv, m, k);
+    return st;
+}
+
 /* The model at the start: a YAML road's car at the origin heading +X (its
  * start is the scenario's to place), an OpenDRIVE lane's at the lane's
  * start, heading along it. */
@@ -231,6 +310,26 @@ static vd_status start_model(vd_model *m, const vd_vehicle_params *veh, const vd
                          on_lane ? road->h0[0] : 0.0, sc->maneuver.initial_speed, err);
 }
 
+/* A run that completed: the controllers' fini first (one that crashes
+ * leaves nothing written: *tr stays for the caller to abort), then the
+ * trace and the course committed. */
+static vd_status commit_run(vd_ctl_chain *chain, vd_trace **tr, vd_man_run *mr,
+                            const char *course_path, vd_error *err)
+{
+    vd_status st = vd_ctl_chain_finish(chain, err);
+    if (st != VD_OK)
+        return st;
+    if (*tr) {
+        st = vd_trace_commit(*tr, err);
+        *tr = NULL;
+        if (st != VD_OK)
+            return st;
+    }
+    return course_path ? vd_man_run_write_course(mr, course_path, err) : VD_OK;
+}
+
+/* One simulation of sc; traced: write the trace and course opt asks for;
+ * scratch reaches the maneuver's hooks (a procedure's). */
 static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
                           const vd_run_options *opt, int traced, void *scratch, vd_result *res,
                           vd_error *err)
@@ -256,6 +355,7 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     vd_man_run *mr = NULL;
     vd_ctl_chain *chain = NULL;
     vd_trace *tr = NULL;
+    vd_live *lv = traced && opt ? opt->live : NULL; /* real time, UDP */
     vd_status st = VD_OK;
     if (!m) {
         st = vd_error_set(err, VD_ERR_INTERNAL, NULL, 0, 0, "out of memory");
@@ -273,16 +373,7 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     }
     if ((st = make_chain(&chain, sc, veh, m, dt, err)) != VD_OK)
         goto cleanup;
-    /* the trace's columns: the scenario's list, else the default set */
-    int cols[NSIG], ncol = 0;
-    if (sc->simulation.n_signals > 0) {
-        for (int i = 0; i < sc->simulation.n_signals && ncol < NSIG; i++)
-            cols[ncol++] = sc->simulation.signals[i];
-    } else {
-        for (int i = 0; i < NSIG; i++)
-            if (signals[i].in_default)
-                cols[ncol++] = i;
-    }
+    int cols[NSIG], ncol = trace_columns(sc, cols);
     if (trace_path && (st = open_trace(&tr, trace_path, fmt, cols, ncol, err)) != VD_OK)
         goto cleanup;
     double all[NSIG], row[NSIG];
@@ -291,16 +382,13 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     vd_man_run_inputs(mr, 0.0, &in);
     vd_model_equilibrium(m, &in); /* the start under the first step's inputs */
     vd_man_run_moved(mr);
-    if (tr) {
-        fill_row(m, &in, mr, all);
-        for (int i = 0; i < ncol; i++)
-            row[i] = all[cols[i]];
-        if ((st = vd_trace_row(tr, row, err)) != VD_OK)
-            goto cleanup;
-    }
+    if (lv && (st = live_start(lv, m, &in, mr, nsteps, dt, err)) != VD_OK)
+        goto cleanup;
+    if (tr && (st = first_row(tr, m, &in, mr, cols, ncol, err)) != VD_OK)
+        goto cleanup;
     long long k;
     for (k = 1; k <= nsteps; k++) {
-        st = step_once(m, mr, chain, k, dt, &in, err);
+        st = step_once(m, mr, chain, lv, k, dt, &in, err);
         if (st != VD_OK) {
             res->fail_time_s = m->s.t;
             snprintf(res->fail_state, sizeof res->fail_state, "%s", err ? err->msg : "");
@@ -323,6 +411,11 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
             if ((st = vd_trace_row(tr, row, err)) != VD_OK)
                 goto cleanup;
         }
+        if (lv && (st = live_step(lv, m, &in, mr, k, all, err)) != VD_OK) {
+            res->steps = k; /* the watchdog stopped it */
+            res->sim_time_s = m->s.t;
+            goto cleanup;
+        }
         if (done) {
             k++;
             break;
@@ -330,21 +423,18 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     }
     res->steps = k - 1;
     res->sim_time_s = m->s.t;
+    if (lv) /* the pacing ends with the loop: its figures, the priority back */
+        vd_live_end(lv);
     chain_result(chain, dt, res);
     vd_man_run_finish(mr, res);
     /* CPU time of the loop: model, driver, monitors and the trace rows
      * (formatting and compression); the file's commit (final flush, fsync,
      * rename) is storage, not simulation, and is left out */
     res->cpu_time_s = vd_cpu_now() - c0;
-    if (tr) {
-        st = vd_trace_commit(tr, err);
-        tr = NULL;
-        if (st != VD_OK)
-            goto cleanup;
-    }
-    if (course_path)
-        st = vd_man_run_write_course(mr, course_path, err);
+    st = commit_run(chain, &tr, mr, course_path, err);
 cleanup:
+    if (lv)
+        vd_live_end(lv);
     if (tr)
         vd_trace_abort(tr);
     vd_ctl_chain_free(chain);

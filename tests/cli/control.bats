@@ -161,14 +161,15 @@ simulation: {duration: 5 s, format: csv}'
 }
 
 @test "an abs-pi in a vehicle's list is the abs block's controller: vehicle.abs.* reaches it" {
-    # sedan-1600-esc lists [esc, abs-pi] without abs-pi params: the PI
-    # servo holds the block's target slip (0.15; its mean runs ~0.03 above
-    # the target, docs/control.md), and a lower target moves the mean slip
+    # a car listing [esc, abs-pi] without abs-pi params: the PI servo
+    # holds the block's target slip (0.15; its mean runs ~0.03 above the
+    # target, docs/control.md), and a lower target moves the mean slip
     # down with it -- were the block ignored, both runs would be the same
+    printf 'base: sedan-1600.yaml\nname: sedan-pi\ncontrollers:\n  - {builtin: esc, period: 10 ms}\n  - {builtin: abs-pi}\n' >vehicles/sedan-pi.yaml
     slip() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["kpis"]["abs_slip_mean"])' "$1"; }
-    run "$VDTEST" run scenarios/braking-100-0-abs.yaml --set vehicle=vehicles/sedan-1600-esc.yaml -o a
+    run "$VDTEST" run scenarios/braking-100-0-abs.yaml --set vehicle=vehicles/sedan-pi.yaml -o a
     [ "$status" -eq 0 ]
-    run "$VDTEST" run scenarios/braking-100-0-abs.yaml --set vehicle=vehicles/sedan-1600-esc.yaml \
+    run "$VDTEST" run scenarios/braking-100-0-abs.yaml --set vehicle=vehicles/sedan-pi.yaml \
         --set vehicle.abs.target_slip=0.05 -o b
     [ "$status" -le 1 ]
     a=$(slip a/summary.json) b=$(slip b/summary.json)
@@ -184,10 +185,36 @@ simulation: {duration: 5 s, format: csv}'
     grep -q '"name": "esc"' off/summary.json && false
     run --separate-stderr "$VDTEST" run scenarios/sine-with-dwell.yaml --set control.escc=off -o bad
     [ "$status" -eq 2 ]
-    [[ "$stderr" == *"no controller 'escc' in this run (its controllers: esc, abs-pi)"* ]]
+    [[ "$stderr" == *"no controller 'escc' in this run (its controllers: tcs, esc, abs)"* ]]
     [ ! -e bad ]
     run --separate-stderr "$VDTEST" run scenarios/step-steer-80.yaml --set sensors.yaw_rat.noise=0.5deg/s -o bad
     [ "$status" -eq 2 ]
     [[ "$stderr" == *"did you mean 'yaw_rate'?"* ]]
     [ ! -e bad ]
+}
+
+@test "a scenario's controller with before: NAME runs just before the vehicle's NAME; without it, after the chain" {
+    # suv-1600-esc's chain is [tcs, esc, abs]: a user's yaw limiter placed
+    # before the car's ABS (so the ABS, last, limits the slip of a wheel
+    # it brakes), a second controller at the end
+    printf 'base: scenarios/iso-slalom-55.yaml\nvehicle: vehicles/suv-1600-esc.yaml\nsimulation: {duration: 2 s}\ncontrollers:\n  - {builtin: yaw-limiter, period: 10 ms, before: abs}\n  - {builtin: abs-pi}\n' >s.yaml
+    run "$VDTEST" run s.yaml -o out
+    [ "$status" -le 1 ]
+    order=$(python3 -c 'import json; print(" ".join(c["name"] + "/" + c["from"] for c in json.load(open("out/summary.json"))["controllers"]))')
+    echo "chain: $order"
+    [ "$order" = "tcs/vehicle esc/vehicle yaw-limiter/scenario abs/vehicle abs-pi/scenario" ]
+}
+
+@test "before: naming no controller of the vehicle, or written in a vehicle's list: exit 2 at its line" {
+    printf 'base: scenarios/iso-slalom-55.yaml\nvehicle: vehicles/suv-1600-esc.yaml\ncontrollers:\n  - {builtin: yaw-limiter, before: abz}\n' >s.yaml
+    run --separate-stderr "$VDTEST" run s.yaml -o out
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == "s.yaml:4:36: controllers[0] (yaw-limiter): before: 'abz' is not a controller of the vehicle (its controllers: tcs, esc, abs)"* ]] || { echo "got: $stderr"; return 1; }
+    [ ! -e out ]
+    printf 'base: sedan-1600.yaml\nname: v\ncontrollers:\n  - {builtin: esc, before: abs-pi}\n  - {builtin: abs-pi}\n' >vehicles/v.yaml
+    printf 'base: scenarios/iso-slalom-55.yaml\nvehicle: vehicles/v.yaml\n' >s.yaml
+    run --separate-stderr "$VDTEST" run s.yaml -o out
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"vehicles/v.yaml:4:20: "*"before: places a scenario's controller in the vehicle's chain"* ]] || { echo "got: $stderr"; return 1; }
+    [ ! -e out ]
 }

@@ -475,3 +475,75 @@ TEST(ctl_tcs_launch)
         }
     }
 }
+
+/* The TCS called for 1 s at 10 ms on a car whose wheels turn at
+ * ground speeds v[4] [m/s] (FL, FR, RL, RR), the yaw rate on the bus
+ * yaw_rate, throttle 0.3; the number of calls and wheels it intervened on
+ * (a wheel not left to the driver, or a torque reduction). */
+static int tcs_interventions(const double v[4], double yaw_rate)
+{
+    qc c;
+    qc_init(&c, 15.0, &QC_DRY, &QC_DRY);
+    double param[32];
+    int n = 0;
+    for (; vd_ctl_tcs.params[n].name; n++)
+        param[n] = vd_ctl_tcs.params[n].value;
+    vd_ctl_vehicle car;
+    qc_car_data(&c, &car, 1e-2);
+    car.track[0] = car.track[1] = 1.54; /* vehicles/sedan-1600.yaml */
+    char err[200];
+    void *self = vd_ctl_tcs.init(&car, param, err, sizeof err);
+    CHECK(self != NULL);
+    if (!self)
+        return -1;
+    int hits = 0;
+    for (int k = 0; k <= 100; k++) {
+        c.t = 0.01 * k;
+        for (int i = 0; i < 4; i++)
+            c.w[i] = v[i] / c.r;
+        vd_ctl_sensors b;
+        qc_bus(&c, &b, 0.0, 0.3);
+        b.yaw_rate = yaw_rate;
+        memset(&c.act, 0, sizeof c.act);
+        CHECK(vd_ctl_tcs.step(self, &b, &c.act, err, sizeof err) == 0);
+        for (int i = 0; i < 4; i++)
+            hits += c.act.wheel_mode[i] != VD_CTL_DRIVER;
+        hits += c.act.engine_torque_reduction > 0.0;
+    }
+    vd_ctl_tcs.fini(self);
+    return hits;
+}
+
+/* In a steady left turn of 10 m radius at 8 m/s (0.8 rad/s, 6.4 m/s^2),
+ * the wheels rolling freely, each wheel runs at u - r y_i (y_i = +-t/2,
+ * + left): the outer front wheel is 0.8 * 0.77 / 8 = 0.077 above the car
+ * and 0.154 above the inner wheel, both past the brake loop's 0.05. That
+ * is not spin: with the yaw rate on the bus the TCS leaves every wheel to
+ * the driver and the engine alone; the same wheel speeds with the yaw rate
+ * read as 0 (a TCS that does not compensate for the turn) brake the outer
+ * front wheel. */
+TEST(ctl_tcs_turn_is_not_spin)
+{
+    const double r = 0.8, u = 8.0, y = 0.77;
+    const double v[4] = {u - r * y, u + r * y, u - r * y, u + r * y};
+    int with = tcs_interventions(v, r), without = tcs_interventions(v, 0.0);
+    vd_test_report("steady turn, 0.8 rad/s at 8 m/s: %d interventions with the yaw rate, %d "
+                   "without (of 101 calls)",
+                   with, without);
+    CHECK(with == 0);
+    CHECK(without > 0);
+}
+
+/* A driven wheel another controller brakes (the ESC: FL 10 % slower than
+ * the car) leaves the other driven wheel 0.1 faster than it, but that
+ * wheel rolls at the car's speed and does not spin: the TCS must not brake
+ * it (that would turn the ESC's one-sided moment into symmetric braking).
+ * The same 0.1 difference with FR spinning 0.1 above the car is spin. */
+TEST(ctl_tcs_braked_neighbour_is_not_spin)
+{
+    const double braked[4] = {13.5, 15.0, 15.0, 15.0}, spin[4] = {15.0, 16.5, 15.0, 15.0};
+    int b = tcs_interventions(braked, 0.0), sp = tcs_interventions(spin, 0.0);
+    vd_test_report("FL braked 10 %%: %d interventions; FR spinning 10 %%: %d", b, sp);
+    CHECK(b == 0);
+    CHECK(sp > 0);
+}
