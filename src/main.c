@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "vdtest/road.h"
 #include "vdtest/version.h"
 
 static const struct command {
@@ -26,6 +27,8 @@ static const struct command {
     {"plot", vd_cmd_plot, "draw a run or a sweep with gnuplot (PNG, SVG)"},
     {"tire", vd_cmd_tire,
      "print a tire's steady-state characteristic (.tir or vehicle file) as CSV"},
+    {"road", vd_cmd_road,
+     "sample a road (.xodr or a scenario's) as CSV: stations, pose, height, width"},
     {"report", vd_cmd_report, "one HTML page of check runs, sweeps and runs (verdicts, plots)"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
@@ -107,6 +110,7 @@ int main(int argc, char **argv)
         return VD_EXIT_USAGE;
     }
     int rc = c->fn(argc - 1, argv + 1);
+    vd_odr_release_all(); /* the OpenDRIVE roads the scenarios loaded */
     /* what went to stdout (reports, lists of files) must have arrived */
     int bad = ferror(stdout), e = 0;
     if (fflush(stdout) != 0) {

@@ -233,6 +233,24 @@ static void walk_records(walk *w, const vd_key *k, const void *base, const char 
 }
 
 /* ---- the scenario's own keys (bound by functions of schema.c) --------------------- */
+static void walk_route(walk *w, const vd_road_params *r, const char *path, const cfg_node *n)
+{
+    char v[600];
+    size_t o = 0;
+    v[o++] = '[';
+    for (const char *c = r->odr_route; *c && o + 3 < sizeof v; c++) {
+        if (*c == '\n') {
+            v[o++] = ',';
+            v[o++] = ' ';
+        } else {
+            v[o++] = *c;
+        }
+    }
+    v[o++] = ']';
+    v[o] = '\0';
+    emit(w, path, v, "", n, 0);
+}
+
 static void walk_centerline(walk *w, const vd_road_params *r, const char *path, const cfg_node *n)
 {
     static const char *const type[] = {"line", "arc", "clothoid"};
@@ -422,6 +440,12 @@ static void walk_custom(walk *w, const vd_key *k, const void *base, const char *
     else if (strcmp(name, "tir") == 0) { /* as written, relative to its file; only when given */
         if (n && n->kind == CFG_SCALAR && !memchr(n->text, '\0', n->len))
             emit(w, path, n->text, "", n, 0);
+    } else if (strcmp(name, "opendrive") == 0) { /* as written, relative to its file */
+        if (n && n->kind == CFG_SCALAR && !memchr(n->text, '\0', n->len))
+            emit(w, path, n->text, "", n, 0);
+    } else if (strcmp(name, "route") == 0) { /* the ids, as odr_route joins them */
+        if (n)
+            walk_route(w, base, path, n);
     } else if (strcmp(name, "mu") == 0)
         emit_num(w, path, *(const double *)at(base, k->off), "", n);
     else if (strcmp(name, "centerline") == 0)
@@ -456,9 +480,25 @@ static void walk_enum(walk *w, const vd_key *k, const void *f, const char *path,
     emit(w, path, name, "", n, 0);
 }
 
+/* road.opendrive, road.road, road.route, road.lane of a road without an
+ * OpenDRIVE file: they mean nothing there, and are not listed (a golden
+ * made before they existed names no parameter changed) */
+static int unused_odr_key(const vd_key *k, const void *base, const char *prefix)
+{
+    static const char *const odr[] = {"opendrive", "road", "route", "lane", NULL};
+    if (strcmp(prefix, "road.") != 0 || ((const vd_road_params *)base)->opendrive[0])
+        return 0;
+    for (int i = 0; odr[i]; i++)
+        if (strcmp(k->name, odr[i]) == 0)
+            return 1;
+    return 0;
+}
+
 static void walk_key(walk *w, const vd_key *k, const void *base, const char *prefix,
                      const cfg_node *node)
 {
+    if (unused_odr_key(k, base, prefix))
+        return;
     char path[512], buf[4096], unit[64];
     snprintf(path, sizeof path, "%s%s", prefix, k->name);
     const cfg_node *n = child(node, k->name);

@@ -299,8 +299,17 @@ static vd_status live_step(vd_live *lv, vd_model *m, const vd_vehicle_inputs *in
     return st;
 }
 
-/* One simulation of sc; traced: write the trace and course opt asks for;
- * scratch reaches the maneuver's hooks (a procedure's). */
+/* The model at the start: a YAML road's car at the origin heading +X (its
+ * start is the scenario's to place), an OpenDRIVE lane's at the lane's
+ * start, heading along it. */
+static vd_status start_model(vd_model *m, const vd_vehicle_params *veh, const vd_scenario *sc,
+                             const vd_road *road, vd_error *err)
+{
+    int on_lane = sc->road.ext != NULL;
+    return vd_model_init(m, veh, road, on_lane ? road->x0[0] : 0.0, on_lane ? road->y0[0] : 0.0,
+                         on_lane ? road->h0[0] : 0.0, sc->maneuver.initial_speed, err);
+}
+
 /* A run that completed: the controllers' fini first (one that crashes
  * leaves nothing written: *tr stays for the caller to abort), then the
  * trace and the course committed. */
@@ -319,6 +328,8 @@ static vd_status commit_run(vd_ctl_chain *chain, vd_trace **tr, vd_man_run *mr,
     return course_path ? vd_man_run_write_course(mr, course_path, err) : VD_OK;
 }
 
+/* One simulation of sc; traced: write the trace and course opt asks for;
+ * scratch reaches the maneuver's hooks (a procedure's). */
 static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
                           const vd_run_options *opt, int traced, void *scratch, vd_result *res,
                           vd_error *err)
@@ -339,8 +350,8 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
     long long nsteps = llround(duration / dt);
 
     vd_road road;
-    vd_road_init(&road, &sc->road);
-    vd_model *m = calloc(1, sizeof *m);
+    vd_status rst = vd_road_init(&road, &sc->road);
+    vd_model *m = rst == VD_OK ? calloc(1, sizeof *m) : NULL;
     vd_man_run *mr = NULL;
     vd_ctl_chain *chain = NULL;
     vd_trace *tr = NULL;
@@ -350,8 +361,7 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
         st = vd_error_set(err, VD_ERR_INTERNAL, NULL, 0, 0, "out of memory");
         goto cleanup;
     }
-    st = vd_model_init(m, veh, &road, 0.0, 0.0, 0.0, sc->maneuver.initial_speed, err);
-    if (st != VD_OK)
+    if ((st = start_model(m, veh, sc, &road, err)) != VD_OK)
         goto cleanup;
     if ((st = vd_model_check_step(m, dt, err)) != VD_OK) {
         snprintf(res->fail_state, sizeof res->fail_state, "%s", err ? err->msg : "");
@@ -430,6 +440,7 @@ cleanup:
     vd_ctl_chain_free(chain);
     vd_man_run_free(mr);
     free(m);
+    vd_road_free(&road);
     return st;
 }
 
