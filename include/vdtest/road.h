@@ -206,5 +206,9 @@ int vd_road_ext_reference(const vd_road_ext *e, double s, double *x, double *y, 
 double vd_road_ext_length(const vd_road_ext *e);
 /* the reference line's station at lane station s */
 double vd_road_ext_ref_station(const vd_road_ext *e, double s);
+/* the id of the road the lane station s lies on (a route's roads in turn),
+ * as a number: the id itself when it is one (OpenDRIVE ids usually are),
+ * else the road's place in the file counted from 1 */
+double vd_road_ext_road_id(const vd_road_ext *e, double s);
 
 #endif

@@ -761,3 +761,13 @@ double vd_road_ext_length(const vd_road_ext *e)
 {
     return e->rd->length;
 }
+
+double vd_road_ext_road_id(const vd_road_ext *e, double s)
+{
+    at a = locate_seg(e, s);
+    char *end;
+    double id = strtod(a.rd->id, &end);
+    if (end != a.rd->id && *end == '\0' && isfinite(id))
+        return id;
+    return (double)(a.rd - e->f.road) + 1.0; /* a name, not a number: its place in the file */
+}

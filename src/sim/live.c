@@ -325,7 +325,10 @@ static void send_row(vd_live *l, const vd_model *m, const double *row)
     for (int i = 0; i < VD_PKT_OUT_FIELDS; i++)
         f[i] = l->sig[i] >= 0 ? row[l->sig[i]] : 0.0;
     f[0] = l->odometer;
-    f[1] = 0.0; /* road_id: vdtest's own road has none */
+    /* road_id: an OpenDRIVE road's id at the car's station; vdtest's own
+     * roads have none (0) */
+    const vd_road_ext *ext = m->road->p ? m->road->p->ext : NULL;
+    f[1] = ext ? vd_road_ext_road_id(ext, row[find_signal("s")]) : 0.0;
     f[4] = yaw_to_road(m, row[find_signal("s")], row[find_signal("yaw")]);
     unsigned char buf[VD_PKT_OUT_SIZE];
     vd_pkt_out_encode(buf, l->seq++, l->have_in ? l->cur.watchdog : 0u, m->s.t, f);

@@ -22,7 +22,7 @@
  * indicators, events -- is left out), then the pose and the wheels. */
 const vd_pkt_field vd_pkt_out_fields[VD_PKT_OUT_FIELDS] = {
     {"odometer", "m", "", "distance driven by the CG, horizontal"},
-    {"road_id", "1", "", "road id (0: vdtest's own road)"},
+    {"road_id", "1", "", "OpenDRIVE road id at the car's station (0: vdtest's own road)"},
     {"s", "m", "s", "station of the CG along the road"},
     {"r", "m", "r", "lateral offset of the CG, + left"},
     {"yaw", "rad", "", "yaw angle relative to the road tangent at s"},

@@ -229,3 +229,29 @@ PY
     [ "$status" -eq 2 ] && [[ "$output" == *"cannot bind"* ]]
     [ ! -e x ]
 }
+
+@test "--udp on an OpenDRIVE route: road_id is the id of the road under the car, the route's roads in turn" {
+    # tests/data/road/route.yaml: road 1 (100 m), the junction's connecting
+    # road 2 (50 m), road 3 driven against its s (80 m), lane -1, 40 km/h
+    cp -r "$SRC/tests/data/road" .
+    sed -i "s|\.\./\.\./\.\./vehicles/|$SRC/vehicles/|" road/route.yaml
+    start_udp receive "$P1" --idle 60
+    run "$VDTEST" run road/route.yaml -o u --udp "127.0.0.1:$P1" --udp-rate 10Hz
+    [ "$status" -le 1 ]
+    stop_udp
+    python3 - udp.out <<'PY'
+import csv, sys
+p = list(csv.DictReader(open(sys.argv[1])))
+ids = [int(float(r["road_id"])) for r in p]
+seen = [i for k, i in enumerate(ids) if k == 0 or i != ids[k - 1]]
+assert seen == [1, 2, 3], seen
+# each change near the road's end on the reference line (100 m, 150 m):
+# the lane's stations run 1.75 m right of it, so over the route's 0.5 rad
+# of turning they differ by at most 1.75 * 0.5 = 0.9 m, and one 10 Hz
+# packet is 1.1 m at 40 km/h
+for a, b in zip(p, p[1:]):
+    if a["road_id"] != b["road_id"]:
+        end = 100.0 if int(float(a["road_id"])) == 1 else 150.0
+        assert float(a["s"]) - 2.0 <= end <= float(b["s"]) + 2.0, (a["s"], b["s"])
+PY
+}
