@@ -185,7 +185,7 @@ static vd_status one_step(const vd_ctl_lib *lib, void *self, double t, double bu
 
 /* fault f at t = 0.25 s: the step at 0.2 s is clean, the one at 0.25 s
  * gives msg (budget: 1 ms of CPU, ample for these calls of a few us) */
-static void expect_step_fault(const vd_ctl_lib *lib, int f, const char *msg)
+static void expect_step_fault_budget(const vd_ctl_lib *lib, int f, const char *msg, double budget)
 {
     vd_error err;
     vd_status st;
@@ -196,8 +196,8 @@ static void expect_step_fault(const vd_ctl_lib *lib, int f, const char *msg)
     CHECK_MSG(st == VD_OK && self, "fault %d: init: %s", f, err.msg);
     if (!self)
         return;
-    CHECK_MSG(one_step(lib, self, 0.2, 1e-3, &out, &err) == VD_OK, "fault %d: %s", f, err.msg);
-    st = one_step(lib, self, 0.25, 1e-3, &out, &err);
+    CHECK_MSG(one_step(lib, self, 0.2, budget, &out, &err) == VD_OK, "fault %d: %s", f, err.msg);
+    st = one_step(lib, self, 0.25, budget, &out, &err);
     CHECK_MSG(st == VD_ERR_CONTROLLER, "fault %d: status %d", f, (int)st);
     CHECK_MSG(strcmp(err.msg, msg) == 0, "fault %d: '%s', want '%s'", f, err.msg, msg);
     /* after a crash vdtest calls nothing of the plug-in again; this test
@@ -206,6 +206,11 @@ static void expect_step_fault(const vd_ctl_lib *lib, int f, const char *msg)
         lib->def->fini(self);
     else
         vd_ctl_guarded_fini(lib->def, self, "faults", &err);
+}
+
+static void expect_step_fault(const vd_ctl_lib *lib, int f, const char *msg)
+{
+    expect_step_fault_budget(lib, f, msg, 1e-3);
 }
 
 TEST(plugin_step_faults)
@@ -229,8 +234,11 @@ TEST(plugin_step_faults)
     expect_step_fault(&lib, 10,
                       "controller faults: t=0.2500 s: wheel_pressure[RL] = -1 "
                       "(allowed 0 .. 1.2e+07 Pa)");
-    /* a stack overflow: the handler runs on its own stack */
-    expect_step_fault(&lib, 9, "controller faults: t=0.2500 s: crashed (SIGSEGV)");
+    /* a stack overflow: the handler runs on its own stack. No budget: the
+     * recursion faults in the whole 8 MB stack page by page (2000 page
+     * faults), which on a loaded machine took more than the 10 budgets of
+     * CPU after which the timer stops a call (CI, clang build, 2026-12-18) */
+    expect_step_fault_budget(&lib, 9, "controller faults: t=0.2500 s: crashed (SIGSEGV)", 0.0);
     /* the same fault twice: the first catch left the guard armed */
     expect_step_fault(&lib, 4, "controller faults: t=0.2500 s: crashed (SIGABRT)");
     vd_ctl_lib_close(&lib);
