@@ -267,18 +267,18 @@ static int lane(prs *p, const xmlNode *ln, odr_lane *l)
     l->id = (int)id;
     str(ln, "type", type, sizeof type);
     l->drivable = drivable_type(type);
-    if (child(ln, "border") && !child(ln, "width"))
-        return fail(p, child(ln, "border"),
-                    "<lane>: lane border records are not supported (give width records)", "", "");
     if (polys(p, ln, "width", "sOffset", &l->width))
+        return -1;
+    if (l->width.n == 0 && polys(p, ln, "border", "sOffset", &l->border))
         return -1;
     int nm = count(ln, "material");
     l->mat = nm ? calloc((size_t)nm, sizeof *l->mat) : NULL;
     if (lane_links(p, child(ln, "link"), l))
         return -1;
     for (const xmlNode *k = ln->children; k; k = k->next) {
-        if (k->type != XML_ELEMENT_NODE || is(k, "width") || is(k, "link"))
-            continue;
+        if (k->type != XML_ELEMENT_NODE || is(k, "width") || is(k, "link") ||
+            (is(k, "border") && l->width.n == 0))
+            continue; /* a border beside widths is not used: counted as ignored below */
         if (!is(k, "material")) {
             ignore(p, k);
             continue;
@@ -559,6 +559,7 @@ void odr_file_free(odr_file *f)
         for (int j = 0; j < rd->nsec; j++) {
             for (int k = 0; k < rd->sec[j].nlane; k++) {
                 free(rd->sec[j].lane[k].width.p);
+                free(rd->sec[j].lane[k].border.p);
                 free(rd->sec[j].lane[k].mat);
             }
             free(rd->sec[j].lane);

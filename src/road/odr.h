@@ -39,6 +39,11 @@ typedef struct odr_lane {
     int id, drivable, line;
     int has_pred, pred, has_succ, succ; /* lane links: the lane before and after */
     odr_polys width;
+    /* lane border records (OpenDRIVE 1.4+, 1.8.1 11.6.2): the lane's outer
+     * border as a t from the reference line, a cubic in ds from the
+     * record's sOffset in its section; read only when the lane has no width
+     * records (widths win when both are given, as the standard says) */
+    odr_polys border;
     int nmat;
     odr_material *mat;
 } odr_lane;
@@ -93,8 +98,14 @@ double odr_polys_eval(const odr_polys *ps, double s, double *deriv);
 void odr_ref_eval(const odr_road *rd, double s, double *x, double *y, double *h, double *k);
 int odr_section_at(const odr_road *rd, double s);
 const odr_lane *odr_lane_find(const odr_section *sec, int id);
-/* the lane's width at the road's station s in section sec */
+/* the lane's width at the road's station s in section sec (a lane given
+ * by width records; one given by its border: odr_lane_outer) */
 double odr_lane_width(const odr_section *sec, const odr_lane *ln, double s);
+/* the t of lane id's outer border at the road's station s in section sec
+ * (id 0: the centre lane, i.e. laneOffset), and its rate dt/ds: from the
+ * centre lane outwards, each lane adds its width, or a lane given by its
+ * border puts the border there */
+double odr_lane_outer(const odr_road *rd, const odr_section *sec, double s, int id, double *dt);
 
 /* the driven lane (odr_ext.c), for road.c */
 const vd_road_segment *odr_ext_segments(const vd_road_ext *e, int *n);

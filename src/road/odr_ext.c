@@ -75,36 +75,24 @@ struct vd_road_ext {
 static vd_road_ext *cache;
 
 /* ---- the lane centre's offset ------------------------------------------------------ */
-/* d(s) of the lane and its derivative */
+/* d(s) of the lane and its derivative: halfway between its inner and
+ * outer borders (the centre lane: laneOffset) */
 static double lane_d(const odr_road *rd, int lane, double s, double *dd)
 {
-    double da, a = odr_polys_eval(&rd->offset, s, &da);
-    if (lane == 0) {
-        *dd = da;
-        return a;
-    }
     const odr_section *sec = &rd->sec[odr_section_at(rd, s)];
+    if (lane == 0)
+        return odr_lane_outer(rd, sec, s, 0, dd);
     int sg = lane > 0 ? 1 : -1;
-    double sum = 0.0, dsum = 0.0;
-    for (int j = sg; j != lane + sg; j += sg) {
-        const odr_lane *ln = odr_lane_find(sec, j);
-        double dw = 0.0, w = ln ? odr_polys_eval(&ln->width, s - sec->s, &dw) : 0.0;
-        double f = j == lane ? 0.5 : 1.0;
-        sum += f * w;
-        dsum += f * dw;
-    }
-    *dd = da + sg * dsum;
-    return a + sg * sum;
+    double di, d_o, ti = odr_lane_outer(rd, sec, s, lane - sg, &di);
+    double to = odr_lane_outer(rd, sec, s, lane, &d_o);
+    *dd = 0.5 * (di + d_o);
+    return 0.5 * (ti + to);
 }
 
 /* lateral position t of the outer border of lane id's side up to |id| */
 static double border(const odr_road *rd, const odr_section *sec, double s, int upto)
 {
-    double a = odr_polys_eval(&rd->offset, s, NULL), sum = 0.0;
-    int sg = upto > 0 ? 1 : -1;
-    for (int j = sg; upto != 0 && j != upto + sg; j += sg)
-        sum += odr_lane_width(sec, odr_lane_find(sec, j), s);
-    return a + sg * sum;
+    return odr_lane_outer(rd, sec, s, upto, NULL);
 }
 
 static int outer_drivable(const odr_section *sec, int sg)
@@ -175,6 +163,8 @@ static int breaks(const odr_road *rd, int lane, double lo, double hi, double *b,
                 continue;
             for (int q = 0; q < ln->width.n; q++)
                 nb = add_break(b, nb, cap - 1, sec->s + ln->width.p[q].s, lo, hi);
+            for (int q = 0; q < ln->border.n; q++)
+                nb = add_break(b, nb, cap - 1, sec->s + ln->border.p[q].s, lo, hi);
         }
     }
     b[nb++] = hi;
@@ -674,13 +664,13 @@ static double ref_station(const vd_road_ext *e, double s, double *ratio)
 static double friction(const odr_road *rd, double mu0, double s, double t)
 {
     const odr_section *sec = &rd->sec[odr_section_at(rd, s)];
-    double a = odr_polys_eval(&rd->offset, s, NULL), edge = a;
+    double a = odr_polys_eval(&rd->offset, s, NULL);
     int sg = t >= a ? 1 : -1;
     for (int j = sg;; j += sg) {
         const odr_lane *ln = odr_lane_find(sec, j);
         if (!ln)
             return mu0;
-        edge += sg * odr_lane_width(sec, ln, s);
+        double edge = odr_lane_outer(rd, sec, s, j, NULL);
         if ((t - edge) * sg <= 0.0) {
             double m = mu0;
             for (int q = 0; q < ln->nmat; q++)
@@ -730,7 +720,8 @@ void vd_road_ext_profile(const vd_road_ext *e, double s, double *z, double *supe
     *z = odr_polys_eval(&a.rd->elev, a.sr, NULL);
     *superelevation = a.dir * odr_polys_eval(&a.rd->super, a.sr, NULL);
     if (a.lane != 0) {
-        *width = odr_lane_width(sec, odr_lane_find(sec, a.lane), a.sr);
+        int sg = a.lane > 0 ? 1 : -1;
+        *width = sg * (border(a.rd, sec, a.sr, a.lane) - border(a.rd, sec, a.sr, a.lane - sg));
         return;
     }
     *width = border(a.rd, sec, a.sr, outer_drivable(sec, 1)) -

@@ -227,3 +227,23 @@ double odr_lane_width(const odr_section *sec, const odr_lane *ln, double s)
 {
     return ln && ln->id != 0 ? odr_polys_eval(&ln->width, s - sec->s, NULL) : 0.0;
 }
+
+double odr_lane_outer(const odr_road *rd, const odr_section *sec, double s, int id, double *dt)
+{
+    double dd, t = odr_polys_eval(&rd->offset, s, &dd);
+    int sg = id > 0 ? 1 : -1;
+    for (int j = sg; id != 0 && j != id + sg; j += sg) {
+        const odr_lane *ln = odr_lane_find(sec, j);
+        double d = 0.0;
+        if (ln && ln->width.n == 0 && ln->border.n > 0) {
+            t = odr_polys_eval(&ln->border, s - sec->s, &d);
+            dd = d;
+        } else if (ln) {
+            t += sg * odr_polys_eval(&ln->width, s - sec->s, &d);
+            dd += sg * d;
+        }
+    }
+    if (dt)
+        *dt = dd;
+    return t;
+}

@@ -35,6 +35,54 @@ bad_scenario() {
     awk -F, 'NR > 2 && ($13 > 0.1 || $13 < -0.1) { n++ } END { exit !(n > 100) }' xodr/trace.csv
 }
 
+@test "lanes given by their borders (OpenDRIVE <border>) are the lanes the same widths give" {
+    # the pair course's lane -1: laneOffset 3.5 m and a 7 m width, i.e. its
+    # outer border at t = 3.5 - 7 = -3.5 m from the reference line
+    sed -e 's|<width sOffset="0" a="7" b="0" c="0" d="0"/>|<border sOffset="0" a="-3.5" b="0" c="0" d="0"/>|' \
+        tests/data/road/pair-course.xodr >tests/data/road/pair-border.xodr
+    ! cmp -s tests/data/road/pair-course.xodr tests/data/road/pair-border.xodr
+    sed -e 's|pair-course.xodr|pair-border.xodr|' tests/data/road/pair-xodr.yaml >tests/data/road/pair-border.yaml
+    run --separate-stderr "$VDTEST" run tests/data/road/pair-xodr.yaml -o w
+    [ "$status" -eq 0 ]
+    run --separate-stderr "$VDTEST" run tests/data/road/pair-border.yaml -o b
+    [ "$status" -eq 0 ]
+    ! grep -q 'note:' <<<"$stderr" # the border records are used, not ignored
+    cmp w/trace.csv b/trace.csv
+    # a widening lane -2 outside it: by width records (3 m + 0.01 m per m)
+    # and by its border (-3.5 - 3 - 0.01 ds), and a border given beside
+    # widths (the widths win, the border is reported unused)
+    lanes() {
+        python3 -c 'import sys; s = open(sys.argv[2]).read(); print(s.replace("</right>", sys.argv[1] + "\n        </right>"))' \
+            "$1" tests/data/road/pair-course.xodr
+    }
+    lanes '<lane id="-2" type="driving" level="false"><width sOffset="0" a="3" b="0.01" c="0" d="0"/></lane>' >tests/data/road/w2.xodr
+    lanes '<lane id="-2" type="driving" level="false"><border sOffset="0" a="-6.5" b="-0.01" c="0" d="0"/></lane>' >tests/data/road/b2.xodr
+    lanes '<lane id="-2" type="driving" level="false"><width sOffset="0" a="3" b="0.01" c="0" d="0"/><border sOffset="0" a="-99" b="0" c="0" d="0"/></lane>' >tests/data/road/wb2.xodr
+    for f in w2 b2 wb2; do
+        run --separate-stderr "$VDTEST" road tests/data/road/$f.xodr --lane -2 --step 10 -o $f.csv
+        [ "$status" -eq 0 ] || { echo "$f: $stderr"; return 1; }
+        [ "$f" != wb2 ] || [[ "$stderr" == *"border"* ]] || { echo "wb2: no note: $stderr"; return 1; }
+    done
+    cmp w2.csv wb2.csv
+    # border and widths: the same lane centre to 1e-12 m (the width is the
+    # difference of two borders there, the sum of widths here: the last
+    # bits differ), and on the first straight the width 3 + 0.01 s_ref,
+    # where the lane's centre runs at a slope of half the widening, 0.005,
+    # so its station s is s_ref sqrt(1 + 0.005^2)
+    python3 - w2.csv b2.csv <<'PY'
+import csv, sys
+w = list(csv.DictReader(open(sys.argv[1])))
+b = list(csv.DictReader(open(sys.argv[2])))
+assert len(w) == len(b) > 30, (len(w), len(b))
+for rw, rb in zip(w, b):
+    for k in rw:
+        assert abs(float(rw[k]) - float(rb[k])) <= 1e-12, (k, rw, rb)
+    s = float(rw["s"])
+    if s <= 100:
+        assert abs(float(rw["width"]) - (3 + 0.01 * s / (1 + 0.005**2) ** 0.5)) <= 1e-9, rw
+PY
+}
+
 @test "the country road: lane -1 at 80 km/h; what a file holds and vdtest does not use: one note" {
     run --separate-stderr "$VDTEST" run scenarios/country-road-80.yaml -o out
     [ "$status" -eq 0 ]
