@@ -131,8 +131,11 @@ def lanes_country():
              '            <material sOffset="0" friction="0.95" surface="asphalt"/>\n')
     shoulder = ('            <width sOffset="0" a="0.75" b="0" c="0" d="0"/>\n'
                 '            <width sOffset="100" a="0.75" b="0" c="%s" d="%s"/>\n'
+                '            <width sOffset="200" a="1.25" b="0" c="0" d="0"/>\n'
                 '            <material sOffset="0" friction="0.6" surface="gravel"/>\n')
-    # the shoulders widen from 0.75 to 1.25 m over 100 m from s = 600 m (a cubic)
+    # the shoulders widen from 0.75 to 1.25 m over 100 m from s = 600 m (a
+    # cubic with zero slope at both ends), then keep 1.25 m: the cubic alone
+    # would go on to a negative width past s = 750 m
     c, d = 3 * 0.5 / 100**2, -2 * 0.5 / 100**3
     sh1 = shoulder % (f17(c), f17(d))
     return ("    <lanes>\n"

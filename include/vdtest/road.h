@@ -210,5 +210,10 @@ double vd_road_ext_ref_station(const vd_road_ext *e, double s);
  * as a number: the id itself when it is one (OpenDRIVE ids usually are),
  * else the road's place in the file counted from 1 */
 double vd_road_ext_road_id(const vd_road_ext *e, double s);
+/* the outer border of lane id (0: the centre lane) at lane station s, as
+ * an offset from the driven lane's centre (+ left, in the driven
+ * direction; on a road of a route driven against its s, id counts in the
+ * driven direction too): 1, or 0 when the road has no such lane there */
+int vd_road_ext_lane_border(const vd_road_ext *e, double s, int id, double *off);
 
 #endif

@@ -762,3 +762,17 @@ double vd_road_ext_road_id(const vd_road_ext *e, double s)
         return id;
     return (double)(a.rd - e->f.road) + 1.0; /* a name, not a number: its place in the file */
 }
+
+int vd_road_ext_lane_border(const vd_road_ext *e, double s, int id, double *off)
+{
+    at a = locate_seg(e, s);
+    const odr_section *sec = &a.rd->sec[odr_section_at(a.rd, a.sr)];
+    /* the driven lane's id on this road (a route's later roads may run
+     * against their s: ids and t change sign with the direction) */
+    int lid = id * a.dir;
+    if (lid != 0 && !odr_lane_find(sec, lid))
+        return 0;
+    double dd, d = lane_d(a.rd, a.lane, a.sr, &dd);
+    *off = a.dir * (border(a.rd, sec, a.sr, lid) - d);
+    return 1;
+}

@@ -331,3 +331,58 @@ TEST(odr_route_through_junction)
     CHECK(st == VD_ERR_INPUT);
     CHECK(strstr(err.msg, "road '1' does not lead to road '3' at its end") != NULL);
 }
+
+/* Every lane of the shipped road has a width >= 0 everywhere in its
+ * section, every metre (a width cubic left running past its intended end
+ * goes negative: the shoulders' widening of s = 600-700 m did, to -16 m at
+ * the road's end, until it got its closing record) */
+TEST(odr_country_widths_never_negative)
+{
+    odr_file f;
+    memset(&f, 0, sizeof f);
+    if (load_country(&f) != 0)
+        return;
+    for (int r = 0; r < f.nroad; r++) {
+        const odr_road *rd = &f.road[r];
+        for (int i = 0; i < rd->nsec; i++) {
+            const odr_section *sec = &rd->sec[i];
+            double end = i + 1 < rd->nsec ? rd->sec[i + 1].s : rd->length;
+            for (int j = 0; j < sec->nlane; j++)
+                for (double s = sec->s; s <= end; s += 1.0) {
+                    double w = odr_lane_width(sec, &sec->lane[j], s);
+                    CHECK_MSG(w >= 0.0, "road %s lane %d: width %g at s = %g", rd->id,
+                              sec->lane[j].id, w, s);
+                    if (w < 0.0)
+                        break;
+                }
+        }
+    }
+    odr_file_free(&f);
+}
+
+/* The lane borders of vdtest road --plot, as offsets from the driven lane
+ * -1's centre (1.625 m right of the reference line), at s = 50 m: the
+ * centre lane +1.625, lane -1's outer border -1.625, the right shoulder's
+ * -1.625 - 0.75, lane 1's +1.625 + 3.25, the left shoulder's + 0.75 more;
+ * no lane 3. At s = 800 m (shoulders widened to 1.25 m) the shoulders'
+ * borders are 0.5 m further out. */
+TEST(odr_lane_borders_from_the_driven_lane)
+{
+    const vd_road_ext *e = country_lane(-1);
+    if (!e)
+        return;
+    const int ids[5] = {0, -1, -2, 1, 2};
+    const double at50[5] = {1.625, -1.625, -2.375, 4.875, 5.625};
+    for (int i = 0; i < 5; i++) {
+        double off = NAN;
+        CHECK(vd_road_ext_lane_border(e, 50.0, ids[i], &off) == 1);
+        CHECK_NEAR(off, at50[i], 1e-12);
+        /* lane stations 50 and 800 are on straights of the reference line */
+        CHECK(vd_road_ext_lane_border(e, 800.0, ids[i], &off) == 1);
+        double widen = ids[i] == 2 ? 0.5 : ids[i] == -2 ? -0.5 : 0.0;
+        CHECK_NEAR(off, at50[i] + widen, 1e-9);
+    }
+    double off;
+    CHECK(vd_road_ext_lane_border(e, 50.0, 3, &off) == 0);
+    CHECK(vd_road_ext_lane_border(e, 50.0, -3, &off) == 0);
+}
