@@ -92,6 +92,9 @@ void vd_print_error(const vd_error *err);
 vd_status vd_hash_input(const char *path, char out[65], vd_error *err);
 /* 3 significant digits, plain notation, "n/a" for NaN ("36.2", "9.81", "1520"). */
 void vd_fmt_short(char *buf, size_t n, double v);
+/* A table (vdtest tire, vdtest road) to OUT atomically, or to stdout when
+ * OUT is NULL: 0, or the exit code of the failure (reported) */
+int vd_write_table(const char *out, const vd_buf *b);
 /* The --set PATH=VALUE options of a command (run, sweep, check). */
 #define VD_MAX_SETS 64
 typedef struct vd_sets {

@@ -229,21 +229,6 @@ static int table(const road_args *a, const vd_road *r, vd_buf *b)
     return 0;
 }
 
-static int write_out(const road_args *a, const vd_buf *b)
-{
-    if (!a->out) {
-        fwrite(b->p, 1, b->len, stdout);
-        return fflush(stdout) == 0 ? 0 : VD_EXIT_INTERNAL;
-    }
-    vd_error err;
-    vd_status st = vd_write_file_atomic(a->out, b->p, b->len, &err);
-    if (st != VD_OK) {
-        vd_print_error(&err);
-        return vd_exit_code(st);
-    }
-    return 0;
-}
-
 static int check_args(const road_args *a)
 {
     vd_error err;
@@ -285,7 +270,7 @@ static int run_road(const road_args *a)
     if (!rc && a->plot)
         rc = vd_road_plot(a->plot, r, a->file);
     if (!rc)
-        rc = write_out(a, &b);
+        rc = vd_write_table(a->out, &b);
     if (r)
         vd_road_free(r);
     vd_buf_free(&b);

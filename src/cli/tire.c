@@ -392,21 +392,6 @@ static int default_loads(tire_args *a, vd_tire_params *tp)
     return 0;
 }
 
-static int write_table(const tire_args *a, const vd_buf *b)
-{
-    if (!a->out) {
-        fwrite(b->p, 1, b->len, stdout);
-        return fflush(stdout) == 0 ? 0 : VD_EXIT_INTERNAL;
-    }
-    vd_error err;
-    vd_status st = vd_write_file_atomic(a->out, b->p, b->len, &err);
-    if (st != VD_OK) {
-        vd_print_error(&err);
-        return vd_exit_code(st);
-    }
-    return 0;
-}
-
 static long grid_rows(const tire_args *a)
 {
     if (!a->alpha.given && !a->kappa.given)
@@ -470,7 +455,7 @@ static int run_tire(tire_args *a)
     if (!rc && a->plot)
         rc = plot_table(a, &b);
     if (!rc)
-        rc = write_table(a, &b);
+        rc = vd_write_table(a->out, &b);
 done:
     vd_buf_free(&b);
     free(errs);

@@ -224,3 +224,18 @@ int vd_report_write(const char *path, const char *text)
     }
     return VD_EXIT_PASS;
 }
+
+int vd_write_table(const char *out, const vd_buf *b)
+{
+    if (!out) {
+        fwrite(b->p, 1, b->len, stdout);
+        return fflush(stdout) == 0 ? 0 : VD_EXIT_INTERNAL;
+    }
+    vd_error err;
+    vd_status st = vd_write_file_atomic(out, b->p, b->len, &err);
+    if (st != VD_OK) {
+        vd_print_error(&err);
+        return vd_exit_code(st);
+    }
+    return 0;
+}

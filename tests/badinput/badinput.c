@@ -1469,15 +1469,17 @@ static void read_env(void)
         rejected_runs_every = legal_runs_every = atoi(t);
 }
 
-/* The .tir files the vehicles name (tires/) and the .xodr roads the
- * scenarios name (roads/), copied as they are: they are data, not YAML to
- * mutate (their readers have their own tests). */
+/* The .tir files the vehicles name (tires/), the .xodr roads the
+ * scenarios name (roads/) and the OpenSCENARIO distributions the sweeps
+ * read (the .xosc files of scenarios/sweeps), copied as they are: they are data, not
+ * YAML to mutate (their readers have their own tests). The directory is
+ * made unless the YAML copies made it already. */
 static void copy_data(const char *src, const char *sub, const char *ext)
 {
     char *dir = xasprintf("%s/%s", src, sub), *to = xasprintf("%s/tree/%s", scratch, sub);
     size_t el = strlen(ext);
     DIR *d = opendir(dir);
-    if (d && mkdir(to, 0755) != 0)
+    if (d && mkdir(to, 0755) != 0 && errno != EEXIST)
         die("mkdir %s: %s", to, strerror(errno));
     struct dirent *e;
     while (d && (e = readdir(d))) {
@@ -1497,32 +1499,6 @@ static void copy_data(const char *src, const char *sub, const char *ext)
         closedir(d);
     free(dir);
     free(to);
-}
-
-/* The files the sweeps of scenarios/sweeps/ read besides YAML (OpenSCENARIO
- * distributions, *.xosc): copied as they are, not mutated. */
-static void copy_sweep_inputs(const char *src)
-{
-    char *dir = xasprintf("%s/scenarios/sweeps", src);
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    while (d && (e = readdir(d))) {
-        size_t l = strlen(e->d_name), len;
-        if (l <= 5 || strcmp(e->d_name + l - 5, ".xosc") != 0)
-            continue;
-        char *from = xasprintf("%s/%s", dir, e->d_name),
-             *dst = xasprintf("%s/tree/scenarios/sweeps/%s", scratch, e->d_name);
-        char *data = read_all(from, &len);
-        if (!data)
-            die("cannot read %s", from);
-        write_all(dst, data, len);
-        free(data);
-        free(from);
-        free(dst);
-    }
-    if (d)
-        closedir(d);
-    free(dir);
 }
 
 /* The scratch tree with copies of the shipped files; the originals must
@@ -1545,7 +1521,7 @@ static void make_tree(const char *src)
     add_files(src, "vehicles", K_VEHICLE);
     add_files(src, "scenarios", K_SCENARIO);
     add_files(src, "scenarios/sweeps", K_SWEEP);
-    copy_sweep_inputs(src);
+    copy_data(src, "scenarios/sweeps", ".xosc");
     copy_data(src, "tires", ".tir");
     copy_data(src, "roads", ".xodr");
     int have[N_KINDS] = {0};

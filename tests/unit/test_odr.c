@@ -217,6 +217,20 @@ static const vd_road_ext *country_lane(int lane)
     return e;
 }
 
+/* The country road's lane `lane` as a scenario's road (mu 0.7 off the
+ * lanes) in r; NULL when it did not load */
+static const vd_road_ext *country_road(int lane, vd_road_params *p, vd_road *r)
+{
+    const vd_road_ext *e = country_lane(lane);
+    if (!e)
+        return NULL;
+    memset(p, 0, sizeof *p);
+    p->mu = 0.7;
+    p->ext = e;
+    CHECK(vd_road_init(r, p) == VD_OK);
+    return e;
+}
+
 /* The driven lane -1 (1.625 m right of the reference line) as road.c
  * evaluates it against the exact offset of the exact reference line at
  * the mapped station, every 5 m: within 1e-4 m (the pieces' heading is
@@ -225,15 +239,11 @@ static const vd_road_ext *country_lane(int lane)
  * wrong offset, station map or heading is centimetres to metres off) */
 TEST(odr_lane_centre_follows_offset)
 {
-    const vd_road_ext *e = country_lane(-1);
+    static vd_road_params p;
+    static vd_road r;
+    const vd_road_ext *e = country_road(-1, &p, &r);
     if (!e)
         return;
-    vd_road_params p;
-    memset(&p, 0, sizeof p);
-    p.mu = 0.7;
-    p.ext = e;
-    static vd_road r;
-    CHECK(vd_road_init(&r, &p) == VD_OK);
     double worst = 0.0, L = r.s0[r.n];
     for (double s = 0.0; s <= L; s += 5.0) {
         double x, y, h, k, rx, ry, rz, rh, rk, sup, w;
@@ -253,15 +263,11 @@ TEST(odr_lane_centre_follows_offset)
  * from elevation + t tan(superelevation) */
 TEST(odr_surface_friction_edges)
 {
-    const vd_road_ext *e = country_lane(-1);
+    static vd_road_params p;
+    static vd_road r;
+    const vd_road_ext *e = country_road(-1, &p, &r);
     if (!e)
         return;
-    vd_road_params p;
-    memset(&p, 0, sizeof p);
-    p.mu = 0.7;
-    p.ext = e;
-    static vd_road r;
-    CHECK(vd_road_init(&r, &p) == VD_OK);
     double s = 270.0, x, y, h, k, z, n[3], mu, ls, lo;
     int hint = 0;
     double offs[] = {0.0, -2.0, 2.0, 5.0, -3.0}, mus[] = {0.95, 0.6, 0.95, 0.6, 0.7};
