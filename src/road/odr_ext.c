@@ -402,9 +402,9 @@ static int check_starts(const vd_road_ext *e, vd_error *err, char *note, size_t 
     }
     if (bad)
         snprintf(note, nn,
-                 "%s: road '%s': %d geometry records start off the previous record's end by more "
-                 "than 1e-6 m / 1e-9 rad (worst %.3g m, %.3g rad, near line %d); the road chains "
-                 "them from the first record's start",
+                 "%.300s: road '%.64s': %d geometry records start off the previous record's end "
+                 "by more than 1e-6 m / 1e-9 rad (worst %.3g m, %.3g rad, near line %d); the road "
+                 "chains them from the first record's start",
                  e->name, rd->id, bad, wp, wh, wl);
     return 0;
 }
