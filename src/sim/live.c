@@ -22,6 +22,7 @@ struct vd_live {
     char to[256], in[256];
     int out_fd, in_fd;
     int sig[VD_PKT_OUT_FIELDS]; /* the trace signal of each field, -1: computed */
+    int sig_s, sig_yaw;         /* the station's and the yaw's, for the computed fields */
     vd_model *snap;             /* the start, for a reset */
     double dt;
     double *late; /* each paced step's wake-up after its deadline [s] */
@@ -97,6 +98,8 @@ vd_status vd_live_open(vd_live **out, const vd_live_options *o, vd_error *err)
         l->o.watchdog = 0.5;
     for (int i = 0; i < VD_PKT_OUT_FIELDS; i++)
         l->sig[i] = find_signal(vd_pkt_out_fields[i].signal);
+    l->sig_s = find_signal("s");
+    l->sig_yaw = find_signal("yaw");
     return open_sockets(l, err);
 }
 
@@ -328,8 +331,8 @@ static void send_row(vd_live *l, const vd_model *m, const double *row)
     /* road_id: an OpenDRIVE road's id at the car's station; vdtest's own
      * roads have none (0) */
     const vd_road_ext *ext = m->road->p ? m->road->p->ext : NULL;
-    f[1] = ext ? vd_road_ext_road_id(ext, row[find_signal("s")]) : 0.0;
-    f[4] = yaw_to_road(m, row[find_signal("s")], row[find_signal("yaw")]);
+    f[1] = ext ? vd_road_ext_road_id(ext, row[l->sig_s]) : 0.0;
+    f[4] = yaw_to_road(m, row[l->sig_s], row[l->sig_yaw]);
     unsigned char buf[VD_PKT_OUT_SIZE];
     vd_pkt_out_encode(buf, l->seq++, l->have_in ? l->cur.watchdog : 0u, m->s.t, f);
     if (send(l->out_fd, buf, sizeof buf, MSG_DONTWAIT) == (ssize_t)sizeof buf)
