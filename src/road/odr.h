@@ -98,9 +98,6 @@ double odr_polys_eval(const odr_polys *ps, double s, double *deriv);
 void odr_ref_eval(const odr_road *rd, double s, double *x, double *y, double *h, double *k);
 int odr_section_at(const odr_road *rd, double s);
 const odr_lane *odr_lane_find(const odr_section *sec, int id);
-/* the lane's width at the road's station s in section sec (a lane given
- * by width records; one given by its border: odr_lane_outer) */
-double odr_lane_width(const odr_section *sec, const odr_lane *ln, double s);
 /* the t of lane id's outer border at the road's station s in section sec
  * (id 0: the centre lane, i.e. laneOffset), and its rate dt/ds: from the
  * centre lane outwards, each lane adds its width, or a lane given by its

@@ -223,11 +223,6 @@ const odr_lane *odr_lane_find(const odr_section *sec, int id)
     return NULL;
 }
 
-double odr_lane_width(const odr_section *sec, const odr_lane *ln, double s)
-{
-    return ln && ln->id != 0 ? odr_polys_eval(&ln->width, s - sec->s, NULL) : 0.0;
-}
-
 double odr_lane_outer(const odr_road *rd, const odr_section *sec, double s, int id, double *dt)
 {
     double dd, t = odr_polys_eval(&rd->offset, s, &dd);

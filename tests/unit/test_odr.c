@@ -354,8 +354,10 @@ TEST(odr_country_widths_never_negative)
             const odr_section *sec = &rd->sec[i];
             double end = i + 1 < rd->nsec ? rd->sec[i + 1].s : rd->length;
             for (int j = 0; j < sec->nlane; j++)
-                for (double s = sec->s; s <= end; s += 1.0) {
-                    double w = odr_lane_width(sec, &sec->lane[j], s);
+                for (double s = sec->s; s <= end && sec->lane[j].id != 0; s += 1.0) {
+                    int id = sec->lane[j].id, sg = id > 0 ? 1 : -1;
+                    double w = sg * (odr_lane_outer(rd, sec, s, id, NULL) -
+                                     odr_lane_outer(rd, sec, s, id - sg, NULL));
                     CHECK_MSG(w >= 0.0, "road %s lane %d: width %g at s = %g", rd->id,
                               sec->lane[j].id, w, s);
                     if (w < 0.0)
