@@ -12,6 +12,7 @@
 #include "../test.h"
 #include "valid_util.h"
 #include "vdtest/config.h"
+#include "vdtest/golden.h"
 
 #define A0 60.0        /* the shipped scenario's start station [m] */
 #define RAD 0.15       /* cone radius [m] (the default) */
@@ -207,18 +208,21 @@ static double peak_station(const vd_course *c)
     return at;
 }
 
-/* The traced run's speed where its station first reaches s [m/s]. */
+/* The traced run's speed where its station first reaches s [m/s] (the
+ * trace read back by the golden suite's reader, vd_tracefile). */
 static double speed_at(const char *trace, double s)
 {
-    valid_trace t;
-    if (valid_trace_read(trace, &t) != 0)
+    vd_tracefile t;
+    vd_error err;
+    if (vd_tracefile_read(trace, &t, &err) != VD_OK)
         return NAN;
-    int cs = valid_trace_col(&t, "s"), cv = valid_trace_col(&t, "vx");
+    const double *st = vd_tracefile_col(&t, vd_tracefile_find(&t, "s"));
+    const double *vx = vd_tracefile_col(&t, vd_tracefile_find(&t, "vx"));
     double v = NAN;
-    for (int r = 0; r < t.n && isnan(v); r++)
-        if (valid_trace_at(&t, r, cs) >= s)
-            v = valid_trace_at(&t, r, cv);
-    free(t.v);
+    for (size_t r = 0; st && vx && r < t.nrows && isnan(v); r++)
+        if (st[r] >= s)
+            v = vx[r];
+    vd_tracefile_free(&t);
     return v;
 }
 
