@@ -704,7 +704,7 @@ TEST(config_out_of_range)
     CHECK(st == VD_ERR_INPUT);
     EXPECT_ERR(
         f->errs, sp, 8, 18,
-        "simulation.dt: must be <= 0.002 s (got 5 ms = 0.005 s); allowed: [0.0001, 0.002] s");
+        "simulation.dt: must be <= 0.002 s (got 5 ms = 0.005 s); allowed: [2e-05, 0.002] s");
     EXPECT_ERR(f->errs, sp, 9, 12, "road.mu: must be > 0 (got 0)");
     EXPECT_ERR(f->errs, sp, 10, 15, "max_sideslip: must be > 0 rad");
     fx_free(f);
