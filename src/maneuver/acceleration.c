@@ -11,6 +11,8 @@ typedef struct accel_params {
 
 typedef struct accel_state {
     double t60, t100, t80, t120, t402, vmax; /* [s], top speed [m/s] */
+    double t_prev, kmh_prev, x_prev;         /* the last step's time, speed, CG x */
+    int have_prev;
 } accel_state;
 
 static void defaults(void *p)
@@ -44,17 +46,21 @@ static int observe(const vd_man_ctx *x, void *state, const vd_vehicle_inputs *in
     accel_state *st = state;
     double t = x->m->s.t, v = x->m->out.speed;
     double kmh = v * VD_KMH;
-    if (isnan(st->t60) && kmh >= 60.0)
-        st->t60 = t;
-    if (isnan(st->t80) && kmh >= 80.0)
-        st->t80 = t;
-    if (isnan(st->t100) && kmh >= 100.0)
-        st->t100 = t;
-    if (isnan(st->t120) && kmh >= 120.0)
-        st->t120 = t;
     const double *cg = vd_man_cg(x);
+    /* each time where its level is crossed, between this step and the last */
+    double t0 = st->have_prev ? st->t_prev : t, k0 = st->have_prev ? st->kmh_prev : kmh;
+    double x0 = st->have_prev ? st->x_prev : cg[0];
+    static const double level[4] = {60.0, 80.0, 100.0, 120.0};
+    double *at[4] = {&st->t60, &st->t80, &st->t100, &st->t120};
+    for (int k = 0; k < 4; k++)
+        if (isnan(*at[k]) && kmh >= level[k])
+            *at[k] = vd_cross_time(t0, k0, t, kmh, level[k]);
     if (isnan(st->t402) && cg[0] >= 402.0)
-        st->t402 = t;
+        st->t402 = vd_cross_time(t0, x0, t, cg[0], 402.0);
+    st->t_prev = t;
+    st->kmh_prev = kmh;
+    st->x_prev = cg[0];
+    st->have_prev = 1;
     if (v > st->vmax)
         st->vmax = v;
     return 0;

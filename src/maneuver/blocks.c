@@ -70,6 +70,27 @@ double vd_ramp(double t, double t0, double dur, double amp)
     return amp * (t - t0) / dur;
 }
 
+double vd_cross_time(double t0, double y0, double t1, double y1, double y)
+{
+    double d = y1 - y0;
+    if (d == 0.0)
+        return t1;
+    double f = (y - y0) / d;
+    f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
+    return t0 + f * (t1 - t0);
+}
+
+double vd_peak_refine(double t, double h, double ym, double y, double yp, double *peak)
+{
+    double c = ym - 2.0 * y + yp; /* 2 a h^2 of y = a (t - tv)^2 + ...: < 0 at a maximum */
+    *peak = y;
+    if (!(c < 0.0))
+        return t;
+    double u = 0.5 * (ym - yp) / c; /* the vertex, in steps from t: within [-1/2, 1/2] */
+    *peak = y - 0.25 * (ym - yp) * u;
+    return t + u * h;
+}
+
 /* ---- acceleration demand ----------------------------------------------------------- */
 void vd_accel_control(const vd_model *m, vd_accel_hold *h, double a, int neutral, double dt,
                       vd_vehicle_inputs *in)

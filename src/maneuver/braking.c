@@ -22,6 +22,11 @@ typedef struct braking_state {
     int have08, have01;
     double max_dyaw, max_dy, lock_time, slip_sum, slip_n, slip_max;
     int abs_seen;
+    /* the last step's time, speed, CG, yaw and distance: the brake onset is
+     * the start of the step in which the pedal moved, and the events below
+     * fall between two steps (vd_cross_time) */
+    double t_prev, v_prev, cg_prev[3], yaw_prev, s_prev, vp;
+    int have_prev;
 } braking_state;
 
 static void defaults(void *p)
@@ -94,45 +99,69 @@ static double path(const braking_state *st, const double cg[3])
     return copysign(sqrt(dx * dx + dz * dz), dx);
 }
 
+/* The pedal moved in the step that ends now: the onset is where that step
+ * began (the last step's state; at the first step, this one). */
+static void brake_onset(braking_state *st, const vd_man_ctx *x, double t, double v,
+                        const double cg[3])
+{
+    const double *c0 = st->have_prev ? st->cg_prev : cg;
+    st->braking = 1;
+    st->tb = t - x->dt;
+    st->xb = c0[0];
+    st->yb = c0[1];
+    st->zb = c0[2];
+    st->yawb = st->have_prev ? st->yaw_prev : x->m->s.ang[2];
+    st->vb = st->have_prev ? st->v_prev : v;
+    st->vp = st->vb;
+    st->s_prev = 0.0;
+}
+
+static void remember(braking_state *st, double t, double v, const double cg[3], double yaw)
+{
+    st->t_prev = t;
+    st->v_prev = v;
+    for (int k = 0; k < 3; k++)
+        st->cg_prev[k] = cg[k];
+    st->yaw_prev = yaw;
+    st->have_prev = 1;
+}
+
 static int observe(const vd_man_ctx *x, void *state, const vd_vehicle_inputs *in)
 {
     braking_state *st = state;
     const vd_model *m = x->m;
     double t = m->s.t, v = m->out.speed;
-    const double *cg;
-    if (!st->braking && in->brake_pedal > 0.0) {
-        cg = vd_man_cg(x);
-        st->braking = 1;
-        st->tb = t - x->dt; /* the pedal moved during this step */
-        st->xb = cg[0];
-        st->yb = cg[1];
-        st->zb = cg[2];
-        st->yawb = m->s.ang[2];
-        st->vb = v;
-    }
+    const double *cg = vd_man_cg(x);
+    if (!st->braking && in->brake_pedal > 0.0)
+        brake_onset(st, x, t, v, cg);
+    remember(st, t, v, cg, m->s.ang[2]);
     if (!st->braking)
         return 0;
-    cg = vd_man_cg(x);
+    double sp = st->s_prev, sc = path(st, cg);
+    st->s_prev = sc;
     double dyaw = fabs(m->s.ang[2] - st->yawb), dy = fabs(cg[1] - st->yb);
     if (dyaw > st->max_dyaw)
         st->max_dyaw = dyaw;
     if (dy > st->max_dy)
         st->max_dy = dy;
+    /* the distances where the speed crosses its levels, interpolated
+     * between this step and the last (speed against distance) */
     if (!st->have08 && v <= 0.8 * st->vb) {
         st->have08 = 1;
-        st->s08 = path(st, cg);
+        st->s08 = vd_cross_time(sp, st->vp, sc, v, 0.8 * st->vb);
     }
     if (!st->have01 && v <= 0.1 * st->vb) {
         st->have01 = 1;
-        st->s01 = path(st, cg);
+        st->s01 = vd_cross_time(sp, st->vp, sc, v, 0.1 * st->vb);
     }
     if (v > 10.0 / VD_KMH)
         watch_wheels(m, st, in, x->dt);
     if (!st->stopped && v < 0.02) {
         st->stopped = 1;
-        st->t_stop = t;
-        st->x_stop = path(st, cg);
+        st->t_stop = vd_cross_time(t - x->dt, st->vp, t, v, 0.02);
+        st->x_stop = vd_cross_time(sp, st->vp, sc, v, 0.02);
     }
+    st->vp = v;
     return st->stopped && t > st->t_stop + 0.5;
 }
 

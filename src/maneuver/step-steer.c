@@ -93,16 +93,26 @@ static void finish(const vd_man_ctx *x, const void *state, vd_result *res)
     double r = st->ss_r / n, ay = st->ss_ay / n, v = st->ss_v / n;
     double delta = st->ss_delta / n;
     double dt = st->hist_dt;
-    double t90 = NAN, tpk = NAN, rpk = 0.0;
+    double t90 = NAN, tpk = NAN, rpk = 0.0, sg = r < 0 ? -1.0 : 1.0;
+    int ipk = -1;
     for (int i = 0; i < st->n_hist; i++) {
-        double ri = st->r_hist[i] * (r < 0 ? -1.0 : 1.0);
+        double ri = st->r_hist[i] * sg;
+        /* the 90 % crossing between this sample and the last */
         if (isnan(t90) && ri >= 0.9 * fabs(r))
-            t90 = i * dt;
+            t90 = i == 0 ? 0.0
+                         : vd_cross_time((i - 1) * dt, st->r_hist[i - 1] * sg, i * dt, ri,
+                                         0.9 * fabs(r));
         if (ri > rpk) {
             rpk = ri;
-            tpk = i * dt;
+            ipk = i;
         }
     }
+    /* the peak between the samples: the parabola through its neighbours */
+    if (ipk > 0 && ipk + 1 < st->n_hist)
+        tpk = vd_peak_refine(ipk * dt, dt, st->r_hist[ipk - 1] * sg, rpk,
+                             st->r_hist[ipk + 1] * sg, &rpk);
+    else if (ipk >= 0)
+        tpk = ipk * dt;
     vd_result_kpi(res, "speed_kmh", v * VD_KMH);
     vd_result_kpi(res, "yaw_rate_ss_dps", r * VD_DEG);
     vd_result_kpi(res, "ay_ss_mps2", ay);
