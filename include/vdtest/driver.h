@@ -43,8 +43,12 @@ typedef struct vd_driver_params {
     double max_pedal_rate; /* throttle/brake pedal rate limit [1/s] */
     double delay;          /* reaction/transport delay of the commands [s] */
     double sample_time;    /* the control law's sample period [s] (0: every step) */
-    int online_speed;      /* 1: speed set point from path curvature and mu */
-    double ay_fraction;    /* online speed: use this fraction of mu*g [-] */
+    /* written by the user (a file or --set): then each must be a whole number
+     * of steps (checked by the loader and by run --dt); the defaults are
+     * rounded to the nearest whole number of steps (vd_driver_init) */
+    int delay_given, sample_time_given;
+    int online_speed;   /* 1: speed set point from path curvature and mu */
+    double ay_fraction; /* online speed: use this fraction of mu*g [-] */
     vd_throttle_mode throttle_mode;
 } vd_driver_params;
 

@@ -377,6 +377,15 @@ static int check_ctl_step(const run_ctx *c, double dt)
                                   "multiple of it",
                                   dt * 1e3, c->sc.sensors.s[k].delay * 1e3,
                                   vd_ctl_sensor_name(k));
+    /* the driver's, where written (its defaults round: vd_driver_init) */
+    const vd_driver_params *d = &c->sc.driver;
+    if (d->mode == VD_DRIVER_VEDYNA && d->sample_time_given && !multiple_of(d->sample_time, dt))
+        return vd_usage_error("run",
+                              "--dt %g ms: driver.sample_time %g ms is not a multiple of it",
+                              dt * 1e3, d->sample_time * 1e3);
+    if (d->mode == VD_DRIVER_VEDYNA && d->delay_given && !multiple_of(d->delay, dt))
+        return vd_usage_error("run", "--dt %g ms: driver.delay %g ms is not a multiple of it",
+                              dt * 1e3, d->delay * 1e3);
     return 0;
 }
 

@@ -3,6 +3,7 @@
  * vd_config_validate_file. */
 #include <errno.h>
 #include <fnmatch.h>
+#include <math.h>
 #include <stdarg.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -885,6 +886,32 @@ static vd_status collect(loader *l, const vd_scenario *sc, const vd_vehicle_para
     return VD_OK;
 }
 
+/* driver.sample_time and driver.delay as written must be whole numbers of
+ * steps (the control law and the delay line count steps); the defaults
+ * round (vd_driver_init). Marks which were written. */
+static void check_driver_steps(cfg_binder *b, const cfg_node *root, vd_scenario *sc)
+{
+    const cfg_entry *d = root && root->kind == CFG_MAP ? cfg_map_find(root, "driver") : NULL;
+    if (!d || d->val->kind != CFG_MAP)
+        return;
+    static const char *const name[2] = {"sample_time", "delay"};
+    double v[2] = {sc->driver.sample_time, sc->driver.delay}, dt = sc->simulation.dt;
+    int *given[2] = {&sc->driver.sample_time_given, &sc->driver.delay_given};
+    for (int k = 0; k < 2; k++) {
+        const cfg_entry *e = cfg_map_find(d->val, name[k]);
+        if (!e)
+            continue;
+        *given[k] = 1;
+        double q = v[k] / dt;
+        if (v[k] > 0.0 &&
+            !(llround(q) >= 1 && fabs((double)llround(q) * dt - v[k]) <= 1e-9 * v[k]))
+            cfg_bind_error(b, e->val,
+                           "driver.%s: %g s is not a whole number of steps of %g s (the law "
+                           "counts steps)",
+                           name[k], v[k], dt);
+    }
+}
+
 /* ---- public ------------------------------------------------------------------ */
 vd_status vd_config_load_params(const char *scenario_path, const vd_override *ov, int n_ov,
                                 vd_scenario *sc, vd_vehicle_params *veh, vd_param_list *params,
@@ -913,6 +940,7 @@ vd_status vd_config_load_params(const char *scenario_path, const vd_override *ov
     b.scenario_path = path;
     sc->vehicle_path[0] = '\0';
     cfg_bind_scenario(&b, t.root, sc);
+    check_driver_steps(&b, t.root, sc);
     if (b.vehicle_node && sc->vehicle_path[0])
         load_vehicle_file(&l, sc->vehicle_path, RANK_VEHICLE, b.vehicle_node, veh);
     /* the effective parameters list what the run will use */

@@ -907,9 +907,12 @@ static const cfg_key driver_keys[] = {
     DNUM(DRP, max_stw_rate, VD_DIM_ANGVEL, VD_R_OC(0, 100), "steering-wheel rate limit"),
     DNUM(DRP, max_pedal_rate, VD_DIM_FREQ, VD_R_OC(0, 1000),
          "throttle and brake pedal rate limit"),
-    DNUM(DRP, delay, VD_DIM_TIME, VD_R_CC(0, 0.4), "reaction (transport) delay of the commands"),
+    DNUM(DRP, delay, VD_DIM_TIME, VD_R_CC(0, 0.4),
+         "reaction (transport) delay of the commands; a whole number of steps (the default "
+         "rounds to one)"),
     DNUM(DRP, sample_time, VD_DIM_TIME, VD_R_CC(0, 0.05),
-         "sample period of the control law (0: every step)"),
+         "sample period of the control law (0: every step); a whole number of steps (the "
+         "default 5 ms rounds to the nearest: 6 ms at dt = 2 ms)"),
     {.name = "online_speed",
      .kind = K_BOOL,
      .off = offsetof(DRP, online_speed),

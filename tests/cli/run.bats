@@ -407,3 +407,33 @@ assert max(abs(v) for v in r) <= k["max_path_error_m"] + 0.05
 assert max(abs(v) for v in y) > 100
 PY
 }
+
+@test "driver.sample_time and driver.delay as written must be whole steps; the defaults round" {
+    copy_inputs
+    dlc="$BATS_TEST_TMPDIR/scenarios/iso3888-1-dlc-80.yaml"
+    # written in the file, 5 ms against a 2 ms step: refused at its key
+    sed 's/^driver:$/driver:\n  sample_time: 5 ms/; s/^  dt: 1 ms$/  dt: 2 ms/' "$dlc" > scenarios/odd.yaml
+    line=$(grep -n "sample_time: 5 ms" scenarios/odd.yaml | cut -d: -f1)
+    run --separate-stderr "$VDTEST" run scenarios/odd.yaml -o o
+    echo "$stderr"
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"odd.yaml:$line:16: driver.sample_time: 0.005 s is not a whole number of steps of 0.002 s"* ]]
+    [ ! -e o ]
+    # a delay given by --set, 1.5 ms against the scenario's 1 ms
+    run --separate-stderr "$VDTEST" run "$dlc" -o o --set driver.delay=1.5ms
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"driver.delay: 0.0015 s is not a whole number of steps of 0.001 s"* ]]
+    [ ! -e o ]
+    # the file's 5 ms is fine at 1 ms, and --dt 2 ms then refuses it
+    sed 's/^driver:$/driver:\n  sample_time: 5 ms/' "$dlc" > scenarios/five.yaml
+    run --separate-stderr "$VDTEST" run scenarios/five.yaml -o o --dt 2ms
+    [ "$status" -eq 2 ]
+    [[ "$stderr" == *"--dt 2 ms: driver.sample_time 5 ms is not a multiple of it"* ]]
+    [ ! -e o ]
+    # 4 ms at 2 ms runs; so does the default (5 ms, rounded to 3 steps)
+    run --separate-stderr "$VDTEST" run scenarios/five.yaml -o o4 --dt 2ms --set driver.sample_time=4ms \
+        --set simulation.duration=1s
+    [ "$status" -le 1 ]
+    run --separate-stderr "$VDTEST" run "$dlc" -o od --dt 2ms --set simulation.duration=1s
+    [ "$status" -le 1 ]
+}
