@@ -259,6 +259,18 @@ bench: $(BUILD)/vdtest
 	    scenarios/iso3888-1-dlc-80.yaml scenarios/braking-100-0-abs.yaml
 	sh tests/bench/memory.sh $(BUILD)/vdtest
 
+# The default model (the K&C sedan with TCS, ESC and ABS, the VEDYNA driver,
+# a 100 Hz gzip trace) on the ISO slalom and the DLC, this build against
+# another binary, alternated, medians of 9 pairs (tests/bench/pairs.py):
+#   make bench-pairs BASE=/path/to/an/older/vdtest
+.PHONY: bench-pairs
+bench-pairs: $(BUILD)/vdtest
+	@test -n "$(BASE)" || { echo "make bench-pairs BASE=/path/to/old/vdtest" >&2; exit 2; }
+	for s in iso-slalom-55 iso3888-1-dlc-80; do \
+	    python3 tests/bench/pairs.py $(BASE) $(BUILD)/vdtest scenarios/$$s.yaml \
+	        --set vehicle=$(CURDIR)/vehicles/sedan-1600-esc.yaml || exit 1; \
+	done
+
 # the 60 s real-time validation run (tests/bench/realtime.sh; docs/udp.md)
 .PHONY: bench-realtime
 bench-realtime: $(BUILD)/vdtest
