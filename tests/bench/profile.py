@@ -1,7 +1,12 @@
 #!/usr/bin/env python3
 """Where a step's cost goes: callgrind's instruction counts by module.
 
-usage: profile.py VDTEST SCENARIO [SCENARIO...]
+usage: profile.py [--set KEY=VALUE]... [--dt STEP] VDTEST SCENARIO [SCENARIO...]
+
+--set and --dt are passed through to every `vdtest run` as they are (a
+relative vehicle path is taken from the cwd, as vdtest takes it), so the
+default model of issue 15 is profiled with
+`--set vehicle=$PWD/vehicles/sedan-1600-esc.yaml`.
 
 Runs `VDTEST run SCENARIO` under `valgrind --tool=callgrind` (the real
 binary, optimised and link-time inlined as benchmarked) and attributes every
@@ -174,12 +179,12 @@ def parse_callgrind(fname):
     return cost
 
 
-def profile(vdtest, scenario, stages):
+def profile(vdtest, scenario, stages, extra):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "cg.out")
         run_dir = os.path.join(tmp, "run")
         cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out,
-               vdtest, "run", scenario, "-o", run_dir]
+               vdtest, "run", scenario, "-o", run_dir] + extra
         p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         if not os.path.exists(out):
             sys.exit("profile.py: callgrind failed:\n" + p.stderr)
@@ -193,16 +198,40 @@ def profile(vdtest, scenario, stages):
     return steps, mods
 
 
-def main():
-    if len(sys.argv) < 3:
+def parse_args(argv):
+    """(pass-through run options, vdtest, scenarios); --set/--dt anywhere
+    before the scenarios, as `--set K=V` or `--set=K=V`"""
+    extra, rest = [], []
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        opt = a.split("=", 1)[0]
+        if opt in ("--set", "--dt"):
+            if "=" in a:
+                extra += [opt, a.split("=", 1)[1]]
+            elif i + 1 < len(argv):
+                i += 1
+                extra += [opt, argv[i]]
+            else:
+                sys.exit("profile.py: %s needs a value\n%s" % (a, __doc__))
+        elif a.startswith("-"):
+            sys.exit("profile.py: unknown option %s\n%s" % (a, __doc__))
+        else:
+            rest.append(a)
+        i += 1
+    if len(rest) < 2:
         sys.exit(__doc__)
-    vdtest = sys.argv[1]
+    return extra, rest[0], rest[1:]
+
+
+def main():
+    extra, vdtest, scenarios = parse_args(sys.argv[1:])
     stages = model_stages(os.path.join(SRC, "src", "vehicle", "model.c"))
-    for scenario in sys.argv[2:]:
-        steps, mods = profile(vdtest, scenario, stages)
+    for scenario in scenarios:
+        steps, mods = profile(vdtest, scenario, stages, extra)
         total = sum(mods.values())
-        print("\n%s: %d steps, %.0f instructions per step (whole process, callgrind Ir)"
-              % (os.path.basename(scenario), steps, total / steps))
+        print("\n%s%s: %d steps, %.0f instructions per step (whole process, callgrind Ir)"
+              % (os.path.basename(scenario), "".join(" " + e for e in extra), steps, total / steps))
         print("  %-44s %12s %8s" % ("module", "instr/step", "share"))
         for mod, ir in sorted(mods.items(), key=lambda x: -x[1]):
             print("  %-44s %12.0f %7.1f%%" % (mod, ir / steps, 100.0 * ir / total))
