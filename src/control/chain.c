@@ -15,6 +15,7 @@ typedef struct ctl_inst {
     vd_ctl_lib lib; /* a plug-in's library (handle NULL for a built-in) */
     void *self;
     long long every; /* period in steps */
+    long long next;  /* the next step (of the chain's count) it is due at */
     long long calls;
     vd_ctl_actuators held; /* what it wrote at its last call */
 } ctl_inst;
@@ -120,8 +121,12 @@ static vd_status call_one(const vd_ctl_chain *c, ctl_inst *ci, const vd_ctl_sens
     if (ci->lib.handle || ci->spec.budget > 0.0) { /* a plug-in, or a budget to keep */
         st = vd_ctl_guarded_step(ci->def, ci->self, bus, out, ci->spec.budget, nm, err);
     } else {
-        char msg[512] = "";
+        /* a C string from the controller, or none: only its ends are set
+         * (zeroing all 512 bytes was most of a call's cost at every step) */
+        char msg[512];
+        msg[0] = msg[sizeof msg - 1] = '\0';
         int rc = ci->def->step(ci->self, bus, out, msg, sizeof msg);
+        msg[sizeof msg - 1] = '\0';
         st = rc == 0 ? VD_OK
                      : vd_error_set(err, VD_ERR_CONTROLLER, NULL, 0, 0,
                                     "controller %s: t=%.4f s: %s", nm, bus->t,
@@ -140,30 +145,37 @@ vd_status vd_ctl_chain_step(vd_ctl_chain *c, const vd_model *m, vd_vehicle_input
     long long k = c->k++;
     if (k == 0)
         c->stw_prev = in->stw_angle;
-    int due = c->noise.on; /* a disturbed bus is measured every step (its delays) */
+    /* controller i is due at the steps k with k % every == 0: counted down
+     * (next) instead of divided; a disturbed bus is measured every step
+     * (its delays) */
+    int due = c->noise.on;
     for (int i = 0; i < c->n && !due; i++)
-        due = k % c->c[i].every == 0;
+        due = k == c->c[i].next;
     vd_ctl_sensors truth, bus;
     if (due) {
         vd_ctl_read_sensors(m, in, c->stw_prev, c->dt, &truth);
         vd_ctl_noise_apply(&c->noise, &truth, &bus);
     }
     c->stw_prev = in->stw_angle;
-    vd_ctl_actuators a;
-    memset(&a, 0, sizeof a);
+    const vd_ctl_actuators *a = NULL; /* NULL: all zero (no controller before) */
     for (int i = 0; i < c->n; i++) {
         ctl_inst *ci = &c->c[i];
-        if (k % ci->every == 0) {
-            vd_ctl_actuators w = a;
+        if (k == ci->next) {
+            vd_ctl_actuators w;
+            if (a)
+                w = *a;
+            else
+                memset(&w, 0, sizeof w);
             vd_status st = call_one(c, ci, &bus, &w, err);
             if (st != VD_OK)
                 return st;
             ci->held = w;
             ci->calls++;
+            ci->next += ci->every;
         }
-        a = ci->held;
+        a = &ci->held;
     }
-    in->ctl = a;
+    in->ctl = *a;
     return VD_OK;
 }
 

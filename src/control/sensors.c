@@ -42,8 +42,19 @@ int vd_ctl_sensor_find(const char *name)
  * g (-sin theta, cos theta sin phi, cos theta cos phi) upward). */
 static void accelerometer(const vd_model *m, double *ax, double *ay)
 {
-    double sp = vd_sin(m->s.ang[0]), st, ct;
-    vd_sincos(m->s.ang[1], &st, &ct);
+    double sp, st, ct;
+    const double *a = m->s.ang;
+    if (m->rot_valid && a[0] == m->rot_ang[0] && a[1] == m->rot_ang[1] && a[2] == m->rot_ang[2]) {
+        /* the model's cached sin/cos of roll and pitch for this attitude
+         * (the maneuver's CG query of this state made them): the same
+         * vd_sincos values, not computed again */
+        sp = m->rot_trig[0];
+        st = m->rot_trig[2];
+        ct = m->rot_trig[3];
+    } else {
+        sp = vd_sin(a[0]);
+        vd_sincos(a[1], &st, &ct);
+    }
     *ax = m->out.acc_body[0] - VD_G * st;
     *ay = m->out.acc_body[1] + VD_G * ct * sp;
 }

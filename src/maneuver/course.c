@@ -76,6 +76,24 @@ void vd_course_place(vd_course *c, int n_listed, const vd_cone *listed, const vd
         double h, k;
         vd_road_point(road, c->cones[i].s, c->cones[i].r, &c->cx[i], &c->cy[i], &h, &k);
     }
+    vd_course_sort_cones(c);
+}
+
+void vd_course_sort_cones(vd_course *c)
+{
+    /* insertion sort by (station, index): at most VD_MAX_CONES, once */
+    for (int i = 0; i < c->n_cones; i++) {
+        int j = i;
+        while (j > 0 && c->s_sorted[j - 1] > c->cones[i].s) {
+            c->by_s[j] = c->by_s[j - 1];
+            c->s_sorted[j] = c->s_sorted[j - 1];
+            j--;
+        }
+        c->by_s[j] = i;
+        c->s_sorted[j] = c->cones[i].s;
+    }
+    for (int j = 0; j < c->n_cones; j++)
+        c->last_of[j] = j > 0 && c->last_of[j - 1] > c->by_s[j] ? c->last_of[j - 1] : c->by_s[j];
 }
 
 void vd_course_offset(const vd_course *c, double s, double *r, double *dr, double *ddr)

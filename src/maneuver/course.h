@@ -15,7 +15,13 @@ typedef struct vd_course {
     int n_cones;
     vd_cone cones[VD_MAX_CONES];
     double cx[VD_MAX_CONES], cy[VD_MAX_CONES]; /* cone positions, inertial [m] */
-    double s_begin, s_end;                     /* test section (entry gate .. exit) [m] */
+    /* the cones by station (vd_course_place): by_s[j] is the index of the
+     * j-th lowest (ties by index), s_sorted[j] its station, last_of[j] the
+     * highest index among by_s[0..j]; the monitors look only at the cones
+     * near the car's station instead of all of them every step */
+    int by_s[VD_MAX_CONES], last_of[VD_MAX_CONES];
+    double s_sorted[VD_MAX_CONES];
+    double s_begin, s_end; /* test section (entry gate .. exit) [m] */
     /* slalom: the set point passes cone i (stations ps[i], increasing) at
      * pr[i] = its offset + A (-1)^i, with a half cosine between cones, and
      * enters/leaves over one spacing (quintic, see vd_course_offset) */
@@ -47,6 +53,9 @@ void vd_course_add_hold(vd_course *c, double s0, double s1, double r);
 /* Last: listed cones (n_listed > 0) replace the generated ones; every
  * cone's inertial position. */
 void vd_course_place(vd_course *c, int n_listed, const vd_cone *listed, const vd_road *road);
+/* The by-station index of the cones (by_s, s_sorted, last_of); part of
+ * vd_course_place. */
+void vd_course_sort_cones(vd_course *c);
 
 /* Stations of a lane's cone pairs: s0 + (s1 - s0) i / n, i = 0..n. */
 int vd_course_lane_gates(double s0, double s1);

@@ -33,6 +33,14 @@ void vd_course_params_defaults(vd_course_params *cp)
     vd_ol_params_defaults(&cp->ol);
 }
 
+/* The vehicle's footprint for the cone checks. */
+typedef struct vd_cone_foot {
+    const double *cg; /* CG, inertial [m] */
+    double ch, sh;    /* cos, sin of the heading */
+    double xf, xr;    /* front and rear ends, body x from the CG [m] */
+    double hw, rc;    /* half width, cone radius [m] */
+} vd_cone_foot;
+
 void vd_course_run_init(const vd_man_ctx *x, vd_course_run *cr)
 {
     vd_driver_init(&x->sc->driver, x->dt, &cr->drv);
@@ -102,11 +110,88 @@ void vd_course_run_inputs(const vd_man_ctx *x, const vd_course_params *cp, vd_co
         vd_ol_inputs(x, &cp->ol, &cr->ol, t, in);
 }
 
+/* Cone i against the footprint (overall length xr..xf and half width hw
+ * about the CG, heading cos/sin ch, sh): a hit counts once. */
+static void cone_check(const vd_cone_foot *f, const vd_course *c, int i, vd_course_run *cr)
+{
+    double dx = c->cx[i] - f->cg[0], dy = c->cy[i] - f->cg[1];
+    double xl = dx * f->ch + dy * f->sh, yl = -dx * f->sh + dy * f->ch;
+    double ex = xl > f->xf ? xl - f->xf : (xl < f->xr ? f->xr - xl : 0.0);
+    double ey = fabs(yl) > f->hw ? fabs(yl) - f->hw : 0.0;
+    if (ex * ex + ey * ey < f->rc * f->rc) {
+        cr->cone_hit[i] = 1;
+        cr->n_hits++;
+    }
+}
+
+/* The footprint against the cones idx[0..n) (idx NULL: 0..n-1) not yet
+ * hit. */
+static void foot_checks(const vd_man_ctx *x, const vd_course_params *cp, vd_course_run *cr,
+                        const double *cg, const int *idx, int n)
+{
+    const vd_model *m = x->m;
+    const vd_vehicle_params *p = m->p;
+    vd_cone_foot f;
+    f.cg = cg;
+    vd_sincos(m->s.ang[2], &f.sh, &f.ch);
+    f.xf = p->cg_to_front_axle + p->dimensions.front_overhang;
+    f.xr = -(p->wheelbase - p->cg_to_front_axle) - p->dimensions.rear_overhang;
+    f.hw = 0.5 * p->dimensions.width;
+    f.rc = cp->cone_radius;
+    for (int j = 0; j < n; j++) {
+        int i = idx ? idx[j] : j;
+        if (!cr->cone_hit[i])
+            cone_check(&f, &cr->course, i, cr);
+    }
+}
+
+/* The cones at station s: the last one passed (the highest index whose
+ * station is <= s) and a hit check of every cone not yet hit whose station
+ * is within 8 m of s (fabs(s_i - s) <= 8). Only the cones in that window
+ * are visited, through the by-station index: fl(s_i - s) is monotone in
+ * s_i, so the window is one run of the sorted cones, and the same test
+ * decides its ends. A NaN station (every cone "within" then, as the plain
+ * loop had it) takes the plain loop over all cones. */
+static void cone_checks(const vd_man_ctx *x, const vd_course_params *cp, vd_course_run *cr,
+                        const double *cg, double s)
+{
+    const vd_course *c = &cr->course;
+    int n = c->n_cones, lo = 0, hi = n;
+    if (isnan(s)) {
+        foot_checks(x, cp, cr, cg, NULL, n);
+        return;
+    }
+    /* passed: the sorted stations <= s are a prefix; its highest index */
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (c->s_sorted[mid] <= s)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    if (lo > 0 && c->last_of[lo - 1] > x->c->last_cone)
+        x->c->last_cone = c->last_of[lo - 1];
+    /* the window: from the first cone with s_j - s >= -8 while s_j - s <= 8 */
+    lo = 0;
+    hi = n;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (c->s_sorted[mid] - s < -8.0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    hi = lo;
+    while (hi < n && !(c->s_sorted[hi] - s > 8.0))
+        hi++;
+    if (hi > lo)
+        foot_checks(x, cp, cr, cg, c->by_s + lo, hi - lo);
+}
+
 int vd_course_run_observe(const vd_man_ctx *x, const vd_course_params *cp, vd_course_run *cr)
 {
     const vd_course *c = &cr->course;
     const vd_model *m = x->m;
-    const vd_vehicle_params *p = m->p;
     setpoint(x, cr);
     const double *cg = vd_man_cg(x);
     double s = x->c->trk.s, r = x->c->trk.r, rd = cr->rd;
@@ -128,27 +213,7 @@ int vd_course_run_observe(const vd_man_ctx *x, const vd_course_params *cp, vd_co
         cr->off_time = m->s.t;
         return 1;
     }
-    /* cones: the footprint (overall length and width about the CG) */
-    double cp_, sp;
-    vd_sincos(m->s.ang[2], &sp, &cp_);
-    double xf = p->cg_to_front_axle + p->dimensions.front_overhang;
-    double xr = -(p->wheelbase - p->cg_to_front_axle) - p->dimensions.rear_overhang;
-    double hw = 0.5 * p->dimensions.width, rc = cp->cone_radius;
-    for (int i = 0; i < c->n_cones; i++) {
-        const vd_cone *k = &c->cones[i];
-        if (k->s <= s && i > x->c->last_cone)
-            x->c->last_cone = i;
-        if (fabs(k->s - s) > 8.0 || cr->cone_hit[i])
-            continue;
-        double dx = c->cx[i] - cg[0], dy = c->cy[i] - cg[1];
-        double xl = dx * cp_ + dy * sp, yl = -dx * sp + dy * cp_;
-        double ex = xl > xf ? xl - xf : (xl < xr ? xr - xl : 0.0);
-        double ey = fabs(yl) > hw ? fabs(yl) - hw : 0.0;
-        if (ex * ex + ey * ey < rc * rc) {
-            cr->cone_hit[i] = 1;
-            cr->n_hits++;
-        }
-    }
+    cone_checks(x, cp, cr, cg, s);
     return s > c->s_end + 30.0;
 }
 
