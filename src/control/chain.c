@@ -152,9 +152,11 @@ vd_status vd_ctl_chain_step(vd_ctl_chain *c, const vd_model *m, vd_vehicle_input
     for (int i = 0; i < c->n && !due; i++)
         due = k == c->c[i].next;
     vd_ctl_sensors truth, bus;
-    if (due) {
+    if (due && c->noise.on) {
         vd_ctl_read_sensors(m, in, c->stw_prev, c->dt, &truth);
         vd_ctl_noise_apply(&c->noise, &truth, &bus);
+    } else if (due) { /* an undisturbed bus is the truth: read straight into it */
+        vd_ctl_read_sensors(m, in, c->stw_prev, c->dt, &bus);
     }
     c->stw_prev = in->stw_angle;
     const vd_ctl_actuators *a = NULL; /* NULL: all zero (no controller before) */

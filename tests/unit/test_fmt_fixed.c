@@ -1,4 +1,5 @@
 /* Fixed-resolution trace numbers: rounded to 10^-d, shortest text. */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -55,4 +56,146 @@ TEST(io_fmt_fixed_random)
             bad++;
         }
     }
+}
+
+/* ---- the digit writer against an independent one --------------------------
+ * vd_fmt_fixed writes |q| = |trunc(v 10^d +- 0.5)| with blocks of eight
+ * digits from a pair table. The reference below takes the same q (that
+ * rounding is the format's definition, io.h) but prints it with
+ * snprintf("%llu") and places the point, pads and trims with plain string
+ * code: any difference is the digit writer's. The fall-backs (non-finite,
+ * |v| >= 2^53) are checked against "%.7g" read back (vd_fmt_double's
+ * promise). */
+static int ref_fixed(char *buf, double v, int d)
+{
+    static const double p10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+    double sv = v * p10[d];
+    while (!(fabs(sv) < 9007199254740992.0) && d > 0)
+        sv = v * p10[--d];
+    if (!(fabs(sv) < 9007199254740992.0))
+        return -1; /* the 7-digit fall-back */
+    long long q = (long long)(sv >= 0.0 ? sv + 0.5 : sv - 0.5);
+    if (q == 0)
+        return snprintf(buf, 64, "0");
+    char digits[40];
+    unsigned long long u = q < 0 ? 0ULL - (unsigned long long)q : (unsigned long long)q;
+    int nd = snprintf(digits, sizeof digits, "%llu", u);
+    char padded[64];
+    int pad = nd <= d ? d + 1 - nd : 0; /* "0.005": one integer digit at least */
+    memset(padded, '0', (size_t)pad);
+    memcpy(padded + pad, digits, (size_t)nd + 1);
+    int len = pad + nd, ni = len - d;
+    char *o = buf;
+    if (q < 0)
+        *o++ = '-';
+    memcpy(o, padded, (size_t)ni);
+    o += ni;
+    int nf = d;
+    while (nf > 0 && padded[ni + nf - 1] == '0')
+        nf--;
+    if (nf > 0) {
+        *o++ = '.';
+        memcpy(o, padded + ni, (size_t)nf);
+        o += nf;
+    }
+    *o = '\0';
+    return (int)(o - buf);
+}
+
+/* One value at every resolution: the same text as the reference, and
+ * nothing written past the 32 bytes io.h allows. Returns 1 when it agreed. */
+static int same_as_ref(double v)
+{
+    for (int d = 0; d <= 9; d++) {
+        char got[64], want[64];
+        memset(got, 'X', sizeof got);
+        int n = vd_fmt_fixed(got, v, d);
+        int guard_ok = 1;
+        for (int i = 32; i < 64; i++)
+            guard_ok &= got[i] == 'X';
+        got[n] = '\0';
+        int m = ref_fixed(want, v, d);
+        int ok;
+        if (m >= 0) {
+            ok = n == m && strcmp(got, want) == 0;
+        } else if (isnan(v)) {
+            ok = strcmp(got, "nan") == 0;
+        } else { /* 7 significant digits: reads back as %.7g does */
+            snprintf(want, sizeof want, "%.7g", v);
+            ok = strtod(got, NULL) == strtod(want, NULL);
+        }
+        if (!ok || !guard_ok) {
+            vd_test_fail(__FILE__, __LINE__, "v=%.17g d=%d: '%s', reference '%s'%s", v, d, got,
+                         want, guard_ok ? "" : " (wrote past 32 bytes)");
+            return 0;
+        }
+    }
+    return 1;
+}
+
+TEST(io_fmt_fixed_vs_reference)
+{
+    static const double p10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+    int bad = 0, n = 0;
+    /* edge values: zeros, the smallest and largest, non-finite, the 2^53
+     * limit and its neighbours, powers of ten and their neighbours */
+    const double edge[] = {0.0,
+                           -0.0,
+                           5e-324,
+                           -5e-324,
+                           2.2250738585072014e-308,
+                           1.7976931348623157e308,
+                           -1.7976931348623157e308,
+                           INFINITY,
+                           -INFINITY,
+                           NAN,
+                           9007199254740991.0,
+                           9007199254740992.0,
+                           9007199254740993.0,
+                           4503599627370495.5,
+                           0.5,
+                           -0.5,
+                           1.5,
+                           2.5,
+                           0.49999999999999994,
+                           99999999.5,
+                           100000000.0,
+                           99999999.49999999,
+                           1e15,
+                           9.999999999999999e15,
+                           1e16};
+    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++, n++)
+        bad += !same_as_ref(edge[i]);
+    for (int k = -12; k <= 17 && bad < 5; k++) {
+        double x = pow(10.0, k);
+        const double around[] = {x, nextafter(x, 0.0), nextafter(x, INFINITY), x - 0.5, x + 0.5};
+        for (int j = 0; j < 5; j++, n++)
+            bad += !same_as_ref(around[j]) + !same_as_ref(-around[j]);
+    }
+    /* halfway cases at every resolution: (m + 1/2) 10^-d, whose scaled
+     * value is a tie or within an ulp of one; and integers with trailing
+     * zeros */
+    srand(4242);
+    for (int i = 0; i < 30000 && bad < 5; i++, n++) {
+        int d = rand() % 10, e = rand() % 16;
+        double m = floor((double)rand() / RAND_MAX * pow(10.0, e));
+        double v = (m + 0.5) / p10[d];
+        bad += !same_as_ref(rand() & 1 ? v : -v);
+        bad += !same_as_ref(m * p10[rand() % 8]);
+    }
+    /* random bit patterns: every exponent, sign and mantissa */
+    uint64_t x = 0x9e3779b97f4a7c15ULL;
+    for (int i = 0; i < 50000 && bad < 5; i++, n++) {
+        x ^= x << 13, x ^= x >> 7, x ^= x << 17; /* xorshift64 */
+        double v;
+        memcpy(&v, &x, sizeof v);
+        bad += !same_as_ref(v);
+    }
+    /* random values of every magnitude a trace has */
+    for (int i = 0; i < 50000 && bad < 5; i++, n++) {
+        double v = ((double)rand() / RAND_MAX - 0.5) * pow(10.0, (rand() % 200) / 10.0 - 6.0);
+        bad += !same_as_ref(v);
+    }
+    vd_test_report("values compared at 10 resolutions each = %d", n);
+    CHECK(bad == 0);
 }
