@@ -317,22 +317,77 @@ static void write_header(bitw *w, const block_codes *bc, int last)
     }
 }
 
+/* Two bytes per table look-up: when every code is at most 8 bits and at
+ * most 32 byte values occur (a trace's digits, sign, point, comma, line
+ * end and exponent letters), the pairs of their dense numbers index a
+ * table of both codes joined (at most 16 bits) and their length. Two
+ * pairs (32 bits) join fewer than 32 pending: 64 bits never overflow.
+ * The bits are those of one code at a time, in the same order. Returns
+ * the bytes done (0: the block's codes do not allow it). */
+static size_t write_pairs(bitw *w, const block_codes *bc, const unsigned char *in, size_t n)
+{
+    uint8_t dense[256];
+    uint8_t used[32];
+    int m = 0;
+    for (int c = 0; c < 256; c++) {
+        dense[c] = 0;
+        if (bc->lens[c] > 8)
+            return 0;
+        if (bc->lens[c]) {
+            if (m == 32)
+                return 0;
+            used[m] = (uint8_t)c;
+            dense[c] = (uint8_t)m++;
+        }
+    }
+    uint32_t pair[32 * 32];
+    for (int a = 0; a < m; a++) {
+        uint32_t ca = bc->code[used[a]], la = bc->lens[used[a]];
+        for (int b = 0; b < m; b++) {
+            uint32_t cb = bc->code[used[b]], lb = bc->lens[used[b]];
+            pair[a << 5 | b] = (ca | cb << la) | (la + lb) << 16;
+        }
+    }
+    uint64_t b = w->b;
+    int nb = w->n;
+    unsigned char *o = w->o;
+    size_t i = 0;
+    for (; i + 3 < n; i += 4) {
+        uint32_t e0 = pair[dense[in[i]] << 5 | dense[in[i + 1]]];
+        uint32_t e1 = pair[dense[in[i + 2]] << 5 | dense[in[i + 3]]];
+        b |= (uint64_t)(e0 & 0xffffu) << nb;
+        nb += (int)(e0 >> 16);
+        b |= (uint64_t)(e1 & 0xffffu) << nb;
+        nb += (int)(e1 >> 16);
+        if (nb >= 32) {
+            put32le(o, (uint32_t)b);
+            o += 4;
+            b >>= 32;
+            nb -= 32;
+        }
+    }
+    w->b = b;
+    w->n = nb;
+    w->o = o;
+    return i;
+}
+
 /* The data: code and length in one word per byte value; two codes (at
  * most 30 bits), or four of at most 8 bits, join fewer than 32 pending:
  * 64 bits never overflow. Then the end of block. */
 static void write_literals(bitw *w, const block_codes *bc, const unsigned char *in, size_t n)
 {
+    size_t i = write_pairs(w, bc, in, n);
     uint32_t tab[256];
-    for (int i = 0; i < 256; i++)
-        tab[i] = (uint32_t)bc->code[i] | (uint32_t)bc->lens[i] << 16;
+    for (int c = 0; c < 256; c++)
+        tab[c] = (uint32_t)bc->code[c] | (uint32_t)bc->lens[c] << 16;
     uint64_t b = w->b;
     int nb = w->n;
     unsigned char *o = w->o;
     int longest = 0;
     for (int c = 0; c < 256; c++)
         longest = bc->lens[c] > longest ? bc->lens[c] : longest;
-    size_t i = 0;
-    if (longest <= 8) { /* the usual case for text: four codes per check */
+    if (longest <= 8) { /* four codes per check */
         for (; i + 3 < n; i += 4) {
             uint32_t e0 = tab[in[i]], e1 = tab[in[i + 1]];
             uint32_t e2 = tab[in[i + 2]], e3 = tab[in[i + 3]];

@@ -199,3 +199,37 @@ TEST(gzenc_csv_text_near_entropy)
     CHECK(8.0 * r * (double)n >= h - 1e-9); /* nothing beats the entropy of literals */
     free(txt);
 }
+
+/* The two-codes-per-look-up writer takes blocks whose codes are all at most
+ * 8 bits and whose byte values number at most 32; the others, and the last
+ * 0..3 bytes of every block, go one code at a time. Alphabets of 31, 32
+ * and 33 values with near-uniform counts (5- and 6-bit codes), one value
+ * far more frequent (a short code beside long ones), and every block
+ * length mod 4, each decoded by zlib: both paths and their hand-over. */
+TEST(gzenc_pair_writer_boundaries)
+{
+    const size_t n = 50000;
+    unsigned char *buf = malloc(n);
+    CHECK(buf != NULL);
+    if (!buf)
+        return;
+    uint64_t seed = 0x2545f4914f6cdd1dULL;
+    const int alphabets[] = {2, 31, 32, 33, 40};
+    for (size_t a = 0; a < sizeof alphabets / sizeof alphabets[0]; a++) {
+        int k = alphabets[a];
+        for (size_t i = 0; i < n; i++) /* values 40..40+k-1 (any, not 0..k-1) */
+            buf[i] = (unsigned char)(40 + (int)(gz_rng(&seed) % (uint64_t)k));
+        for (size_t len = n - 7; len <= n; len++) {
+            char what[64];
+            snprintf(what, sizeof what, "%d values, %zu bytes", k, len);
+            gz_round_trip(what, buf, len, 4096 + len % 4, NULL);
+        }
+    }
+    /* skewed: '0' at ~90 %, 20 others rare: codes of 1 bit up to > 8 bits */
+    for (size_t i = 0; i < n; i++) {
+        uint64_t r = gz_rng(&seed);
+        buf[i] = r % 10 ? '0' : (unsigned char)('A' + (r >> 8) % 20);
+    }
+    gz_round_trip("skewed", buf, n, 32768, NULL);
+    free(buf);
+}
