@@ -150,37 +150,36 @@ static void foot_checks(const vd_man_ctx *x, const vd_course_params *cp, vd_cour
  * is within 8 m of s (fabs(s_i - s) <= 8). Only the cones in that window
  * are visited, through the by-station index: fl(s_i - s) is monotone in
  * s_i, so the window is one run of the sorted cones, and the same test
- * decides its ends. A NaN station (every cone "within" then, as the plain
+ * decides its ends (found from the last step's ends: a hint only, the
+ * tests alone decide where they stop). A NaN station (every cone "within" then, as the plain
  * loop had it) takes the plain loop over all cones. */
 static void cone_checks(const vd_man_ctx *x, const vd_course_params *cp, vd_course_run *cr,
                         const double *cg, double s)
 {
     const vd_course *c = &cr->course;
-    int n = c->n_cones, lo = 0, hi = n;
+    int n = c->n_cones;
     if (isnan(s)) {
         foot_checks(x, cp, cr, cg, NULL, n);
         return;
     }
-    /* passed: the sorted stations <= s are a prefix; its highest index */
-    while (lo < hi) {
-        int mid = (lo + hi) / 2;
-        if (c->s_sorted[mid] <= s)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    if (lo > 0 && c->last_of[lo - 1] > x->c->last_cone)
-        x->c->last_cone = c->last_of[lo - 1];
-    /* the window: from the first cone with s_j - s >= -8 while s_j - s <= 8 */
-    lo = 0;
-    hi = n;
-    while (lo < hi) {
-        int mid = (lo + hi) / 2;
-        if (c->s_sorted[mid] - s < -8.0)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
+    /* passed: the sorted stations <= s are a prefix (its length from the
+     * last step's, moved while the test says so); its highest index */
+    int np = cr->n_passed;
+    while (np < n && c->s_sorted[np] <= s)
+        np++;
+    while (np > 0 && !(c->s_sorted[np - 1] <= s))
+        np--;
+    cr->n_passed = np;
+    if (np > 0 && c->last_of[np - 1] > x->c->last_cone)
+        x->c->last_cone = c->last_of[np - 1];
+    /* the window: from the first cone with s_j - s >= -8 (likewise moved
+     * from the last step's) while s_j - s <= 8 */
+    int lo = cr->near_first, hi;
+    while (lo < n && c->s_sorted[lo] - s < -8.0)
+        lo++;
+    while (lo > 0 && !(c->s_sorted[lo - 1] - s < -8.0))
+        lo--;
+    cr->near_first = lo;
     hi = lo;
     while (hi < n && !(c->s_sorted[hi] - s > 8.0))
         hi++;

@@ -199,6 +199,7 @@ typedef struct vd_course_run {
     double entry_speed, min_speed, max_path_err; /* [m/s], [m/s], [m] */
     int cone_hit[VD_MAX_CONES];
     int n_hits;
+    int n_passed, near_first; /* the cone window's ends at the last step (course.h's by_s) */
     int off_road;
     double off_time; /* [s] */
     int throttle_frozen;
