@@ -18,6 +18,8 @@
 
 #include "vdtest/io.h"
 
+#include "fmt.h"
+
 /* 10^k and 10^-k as the compiler rounds the literals (correctly). */
 /* clang-format off */
 static const double pow10_pos[309] = {
@@ -394,6 +396,11 @@ int vd_fmt_fixed(char *buf, double v, int decimals)
         sv = v * pow10[--decimals];
     if (!(fabs(sv) < 9007199254740992.0))
         return vd_fmt_double(buf, v);
+    return vd_fmt_fixed_scaled(buf, sv, decimals);
+}
+
+int vd_fmt_fixed_scaled(char *buf, double sv, int decimals)
+{
     /* round half away from zero (as llround, without the libm call) */
     long long q = (long long)(sv >= 0.0 ? sv + 0.5 : sv - 0.5);
     if (q == 0) { /* what the digits below give for it (zeros trimmed, no sign) */

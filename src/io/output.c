@@ -19,6 +19,7 @@
  *   (ENOSPC), file too large (EFBIG), quota, I/O error — at any step,
  *   creation included. */
 #include <errno.h>
+#include <math.h>
 #include <stdint.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -29,6 +30,7 @@
 
 #include "vdtest/io.h"
 
+#include "fmt.h"
 #include "gzenc.h"
 
 /* ---- helpers ----------------------------------------------------------------- */
@@ -249,6 +251,7 @@ struct vd_trace {
     size_t row_max; /* worst-case bytes of one row */
     int failed;     /* sticky: a write failed, the trace can only be aborted */
     int *decimals;  /* per column, NULL: 7 significant digits everywhere */
+    double *scale;  /* per column 10^decimals, NaN where decimals is not 0..9 */
 };
 
 /* Hand buf to the file: as it is, or as one gzip block (`last` ends the
@@ -295,6 +298,7 @@ static void trace_free(vd_trace *t)
 {
     free(t->zout);
     free(t->decimals);
+    free(t->scale);
     free(t->buf);
     free(t->tmp);
     free(t->path);
@@ -384,11 +388,21 @@ vd_status vd_trace_open(vd_trace **out, const char *path, vd_format fmt, int nco
 
 vd_status vd_trace_set_decimals(vd_trace *t, const int *decimals, vd_error *err)
 {
+    static const double pow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
     free(t->decimals);
+    free(t->scale);
     t->decimals = malloc((size_t)t->ncols * sizeof *t->decimals);
-    if (!t->decimals)
+    t->scale = malloc((size_t)t->ncols * sizeof *t->scale);
+    if (!t->decimals || !t->scale) {
+        free(t->decimals);
+        free(t->scale);
+        t->decimals = NULL;
+        t->scale = NULL;
         return vd_error_set(err, VD_ERR_INTERNAL, t->path, 0, 0, "out of memory");
+    }
     memcpy(t->decimals, decimals, (size_t)t->ncols * sizeof *t->decimals);
+    for (int i = 0; i < t->ncols; i++)
+        t->scale[i] = decimals[i] >= 0 && decimals[i] <= 9 ? pow10[decimals[i]] : NAN;
     return VD_OK;
 }
 
@@ -398,8 +412,12 @@ vd_status vd_trace_row(vd_trace *t, const double *vals, vd_error *err)
         return vd_error_set(err, VD_ERR_IO, t->path, 0, 0, "an earlier write failed");
     char *p = t->buf + t->len;
     if (t->decimals) {
+        /* one test per value for the usual case (fmt.h); the rest, and a
+         * NaN scale, through vd_fmt_fixed's own checks */
         for (int i = 0; i < t->ncols; i++) {
-            p += vd_fmt_fixed(p, vals[i], t->decimals[i]);
+            double sv = vals[i] * t->scale[i];
+            p += fabs(sv) < VD_FMT_SCALED_MAX ? vd_fmt_fixed_scaled(p, sv, t->decimals[i])
+                                              : vd_fmt_fixed(p, vals[i], t->decimals[i]);
             *p++ = ',';
         }
     } else {

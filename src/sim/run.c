@@ -386,7 +386,7 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
         goto cleanup;
     if (tr && (st = first_row(tr, m, &in, mr, cols, ncol, err)) != VD_OK)
         goto cleanup;
-    long long k;
+    long long k, next_row = decim; /* rows at k % decim == 0, counted, not divided */
     for (k = 1; k <= nsteps; k++) {
         st = step_once(m, mr, chain, lv, k, dt, &in, err);
         if (st != VD_OK) {
@@ -404,7 +404,10 @@ static vd_status run_once(const vd_scenario *sc, const vd_vehicle_params *veh,
         /* rows only on the sample grid, t = j / rate: a run that ends
          * between grid points (a stop, a rollover) ends its trace at the
          * last grid point it reached; its end time is the summary's */
-        if (tr && k % decim == 0) {
+        int row_due = k == next_row;
+        if (row_due)
+            next_row += decim;
+        if (tr && row_due) {
             fill_row(m, &in, mr, all);
             for (int i = 0; i < ncol; i++)
                 row[i] = all[cols[i]];

@@ -2,6 +2,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "../test.h"
 #include "vdtest/io.h"
@@ -197,5 +198,75 @@ TEST(io_fmt_fixed_vs_reference)
         bad += !same_as_ref(v);
     }
     vd_test_report("values compared at 10 resolutions each = %d", n);
+    CHECK(bad == 0);
+}
+
+/* The trace writer's rows take a fast entry to the same formatter
+ * (src/io/fmt.h: one bound test per value); its fields must be exactly
+ * vd_fmt_fixed's at every resolution, the fall-backs (NaN, inf, beyond
+ * 2^53, a column of 7 significant digits) included. A CSV trace of 11
+ * columns (decimals 0..9 and -1), read back field by field. */
+TEST(io_fmt_fixed_trace_rows_same)
+{
+    enum { NC = 11, NR = 3000 };
+    const char *names[NC] = {"d0", "d1", "d2", "d3", "d4", "d5", "d6", "d7", "d8", "d9", "g"};
+    int dec[NC] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, -1};
+    char path[512];
+    snprintf(path, sizeof path, "%s/rows.csv", vd_test_tmpdir());
+    vd_trace *t = NULL;
+    vd_error err;
+    CHECK(vd_trace_open(&t, path, VD_FMT_CSV, NC, names, NULL, &err) == VD_OK);
+    CHECK(t && vd_trace_set_decimals(t, dec, &err) == VD_OK);
+    if (!t)
+        return;
+    static double vals[NR][NC];
+    uint64_t x = 0x853c49e6748fea9bULL;
+    const double edge[] = {
+        0.0,   -0.0, NAN,  INFINITY, -INFINITY, 9007199254740991.0, 9007199254740992.0,
+        1e300, -2.5, 0.05, 5e-324,   123456.5};
+    for (int r = 0; r < NR; r++) {
+        for (int c = 0; c < NC; c++) {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            double v;
+            if (r < 12) {
+                v = edge[r];
+            } else if (r % 3 == 0) { /* any bit pattern */
+                memcpy(&v, &x, sizeof v);
+            } else { /* trace magnitudes, ties at the column's resolution */
+                v = (double)(int64_t)(x >> 20) * 1e-6;
+                if (r % 3 == 2)
+                    v = (floor(v) + 0.5) / pow(10.0, dec[c] < 0 ? 0 : dec[c]);
+            }
+            vals[r][c] = v;
+        }
+        CHECK(vd_trace_row(t, vals[r], &err) == VD_OK);
+    }
+    CHECK(vd_trace_commit(t, &err) == VD_OK);
+    FILE *f = fopen(path, "r");
+    CHECK(f != NULL);
+    if (!f)
+        return;
+    static char line[NC * 40];
+    int bad = 0;
+    CHECK(fgets(line, sizeof line, f) && fgets(line, sizeof line, f)); /* names, units */
+    for (int r = 0; r < NR && bad < 5 && fgets(line, sizeof line, f); r++) {
+        char *s = line;
+        for (int c = 0; c < NC; c++) {
+            char want[64];
+            int n = c < NC - 1 ? vd_fmt_fixed(want, vals[r][c], dec[c])
+                               : vd_fmt_double(want, vals[r][c]);
+            want[n] = '\0';
+            size_t len = strcspn(s, ",\n");
+            if (len != (size_t)n || strncmp(s, want, len) != 0) {
+                vd_test_fail(__FILE__, __LINE__, "row %d col %d: '%.*s', vd_fmt_fixed '%s'", r,
+                             c, (int)len, s, want);
+                bad++;
+            }
+            s += len + 1;
+        }
+    }
+    fclose(f);
+    remove(path);
+    rmdir(vd_test_tmpdir());
     CHECK(bad == 0);
 }
