@@ -106,7 +106,7 @@ static const double pow10_neg[309] = {
 };
 /* clang-format on */
 
-static const char digit_pairs[201] = "00010203040506070809"
+const char vd_fmt_digit_pairs[201] = "00010203040506070809"
                                      "10111213141516171819"
                                      "20212223242526272829"
                                      "30313233343536373839"
@@ -269,9 +269,9 @@ static int seven_digits(uint64_t m, int q, int e2, double a, char dig[8], int *x
     }
     uint32_t hi = d / 10000, lo = d % 10000; /* 3 + 4 digits */
     dig[0] = (char)('0' + hi / 100);
-    memcpy(dig + 1, digit_pairs + 2 * (hi % 100), 2);
-    memcpy(dig + 3, digit_pairs + 2 * (lo / 100), 2);
-    memcpy(dig + 5, digit_pairs + 2 * (lo % 100), 2);
+    memcpy(dig + 1, vd_fmt_digit_pairs + 2 * (hi % 100), 2);
+    memcpy(dig + 3, vd_fmt_digit_pairs + 2 * (lo / 100), 2);
+    memcpy(dig + 5, vd_fmt_digit_pairs + 2 * (lo % 100), 2);
     int n = 7;
     while (dig[n - 1] == '0')
         n--;
@@ -326,8 +326,8 @@ static char *put_exponent(char *p, const char *dig, int n, int x)
         *p++ = (char)('0' + x / 100);
         x %= 100;
     }
-    *p++ = digit_pairs[2 * x];
-    *p++ = digit_pairs[2 * x + 1];
+    *p++ = vd_fmt_digit_pairs[2 * x];
+    *p++ = vd_fmt_digit_pairs[2 * x + 1];
     return p;
 }
 
@@ -397,53 +397,4 @@ int vd_fmt_fixed(char *buf, double v, int decimals)
     if (!(fabs(sv) < 9007199254740992.0))
         return vd_fmt_double(buf, v);
     return vd_fmt_fixed_scaled(buf, sv, decimals);
-}
-
-int vd_fmt_fixed_scaled(char *buf, double sv, int decimals)
-{
-    /* round half away from zero (as llround, without the libm call) */
-    long long q = (long long)(sv >= 0.0 ? sv + 0.5 : sv - 0.5);
-    if (q == 0) { /* what the digits below give for it (zeros trimmed, no sign) */
-        buf[0] = '0';
-        return 1;
-    }
-    int neg = q < 0;
-    unsigned long long u = neg ? 0ULL - (unsigned long long)q : (unsigned long long)q;
-    /* all digits of |q|, two at a time from the end (division by the
-     * constant 100 only: no division by a variable power of ten) */
-    char tmp[48];
-    char *e = tmp + 32, *w = e;
-    memset(e, '0', 16); /* read (not used) by the fixed-size copies below */
-    while (u >= 100) {
-        unsigned d = (unsigned)(u % 100);
-        u /= 100;
-        w -= 2;
-        memcpy(w, digit_pairs + 2 * d, 2);
-    }
-    if (u >= 10) {
-        w -= 2;
-        memcpy(w, digit_pairs + 2 * u, 2);
-    } else {
-        *--w = (char)('0' + (int)u);
-    }
-    /* at least one integer digit: "0.005" */
-    while (e - w <= decimals)
-        *--w = '0';
-    int nd = (int)(e - w), ni = nd - decimals, nf = decimals;
-    while (nf > 0 && w[ni + nf - 1] == '0') /* trailing zeros of the fraction */
-        nf--;
-    char *p = buf;
-    if (neg)
-        *p++ = '-'; /* q != 0 here: a value that rounds to 0 prints "0" */
-    /* copies of a fixed size (no library call per number): |q| < 2^53 has
-     * at most 16 digits, so ni <= 16 and nf <= decimals <= 9; they write at
-     * most 1 + 16 + 1 + 9 bytes, within the 32 buf has (io.h) */
-    memcpy(p, w, 16);
-    p += ni;
-    if (nf > 0) {
-        *p++ = '.';
-        memcpy(p, w + ni, 9);
-        p += nf;
-    }
-    return (int)(p - buf);
 }
