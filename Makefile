@@ -5,6 +5,8 @@
 #                   ci-matrix: repro (-O0/-O2), asan, clang, valgrind
 #   make asan       the same under AddressSanitizer + UBSan (build/asan/)
 #   make bench      real-time factor of the full model (see README)
+#   make accuracy   every scenario's KPIs and traces at 2, 1, 0.5, 0.25 ms against
+#                   a 0.05 ms reference (docs/performance.md, "Accuracy per step")
 #   make demo       run the embedded default scenario
 #   make install    bin/vdtest, the man page, plots, examples, docs under PREFIX
 #   make doctest    every shell block of README.md and docs/*.md, as written
@@ -258,6 +260,16 @@ bench: $(BUILD)/vdtest
 	python3 tests/bench/profile.py $(BUILD)/vdtest scenarios/iso-slalom-55.yaml \
 	    scenarios/iso3888-1-dlc-80.yaml scenarios/braking-100-0-abs.yaml
 	sh tests/bench/memory.sh $(BUILD)/vdtest
+
+# The accuracy study (issue 15): every shipped scenario, and the default model
+# (the ISO slalom and DLC with vehicles/sedan-1600-esc.yaml), at 2, 1, 0.5 and
+# 0.25 ms against a 0.05 ms reference, two runs at a time; the tables go into
+# docs/performance.md ("Accuracy per step"), every number into build/accuracy/.
+# ACCURACY_ARGS: more options, e.g. ACCURACY_ARGS='--skip "*endurance*"'.
+.PHONY: accuracy
+accuracy: $(BUILD)/vdtest
+	python3 tests/bench/accuracy.py --vdtest $(BUILD)/vdtest --jobs 2 \
+	    --work $(BUILD)/accuracy --out docs/performance.md $(ACCURACY_ARGS)
 
 # the 60 s real-time validation run (tests/bench/realtime.sh; docs/udp.md)
 .PHONY: bench-realtime
