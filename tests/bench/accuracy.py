@@ -623,6 +623,10 @@ def parse_args(argv):
         p.error("--steps/--ref-check: %s" % e)
     if not a.steps or a.jobs < 1:
         p.error("--steps needs a step and --jobs at least 1")
+    if a.out and os.path.exists(a.out):
+        text = open(a.out, encoding="utf-8").read()
+        if BEGIN not in text or END not in text:
+            p.error("--out %s: no %s ... %s lines to write between" % (a.out, BEGIN, END))
     a.vdtest = os.path.abspath(a.vdtest)
     a.ref_vdtest = os.path.abspath(a.ref_vdtest) if a.ref_vdtest else a.vdtest
     a.args, a.ref_args = shlex.split(a.args), shlex.split(a.ref_args)
