@@ -77,6 +77,7 @@ BEGIN, END = "<!-- accuracy:begin -->", "<!-- accuracy:end -->"
 DIAG_SIGNALS = ["ctl_active", "gear", "engine_rps", "torq_red",
                 "mode_FL", "mode_FR", "mode_RL", "mode_RR"]
 DIAG_RATE = 1000  # Hz: the controllers decide every 1 ms (ABS) or 10 ms (ESC, TCS)
+WHEELS = ["FL", "FR", "RL", "RR"]
 CTL_BITS = [(1, "ABS"), (2, "ESC"), (4, "TCS"), (8, "user")]
 
 
@@ -198,22 +199,66 @@ def run_dir(work, row, label):
     return os.path.join(work, "runs", label, row["id"])
 
 
-def vdtest_run(binary, row, dt_ms, outdir, args, diag):
-    """One `vdtest run`; returns the run's record (summary or n/a)."""
-    if os.path.exists(outdir):
-        shutil.rmtree(outdir)
-    os.makedirs(os.path.dirname(outdir), exist_ok=True)
-    cmd = [binary, "run", row["scenario"], "-o", outdir, "--dt", fmt_ms(dt_ms).replace("ms", " ms"),
-           "--rate", "%g" % (DIAG_RATE if diag else row["rate"])] + row["set"] + args
+def run_cmd(binary, row, dt_ms, outdir, args, diag):
+    rate = min(DIAG_RATE, 1e3 / dt_ms) if diag else row["rate"]
+    cmd = [binary, "run", row["scenario"], "-o", outdir, "--dt", "%g ms" % dt_ms,
+           "--rate", "%g" % rate] + row["set"] + args
     if diag:
         cmd += ["--set", "simulation.signals=[%s]" % ", ".join(DIAG_SIGNALS)]
-    p = subprocess.run(cmd, cwd=SRC, capture_output=True, text=True)
-    rec = {"dt_ms": dt_ms, "dir": outdir, "exit": p.returncode, "cmd": cmd}
+    return cmd
+
+
+def stamp(binary, cmd):
+    """What a reused run must match: the command and the binary's file."""
+    st = os.stat(binary)
+    return {"cmd": cmd, "binary_size": st.st_size, "binary_mtime": st.st_mtime}
+
+
+def reusable(binary, cmd, outdir):
+    """--reuse: a finished run of the same command by the same binary file
+    (its stamp), or without a stamp one written after the binary whose
+    summary has the same step, rate and --set options."""
     summ = os.path.join(outdir, "summary.json")
+    if not os.path.exists(summ):
+        return False
+    if os.path.exists(outdir + ".stamp"):
+        with open(outdir + ".stamp", encoding="utf-8") as f:
+            return json.load(f) == stamp(binary, cmd)
+    with open(summ, encoding="utf-8") as f:
+        s = json.load(f)
+    sets = [cmd[i + 1] for i in range(len(cmd) - 1) if cmd[i] == "--set"]
+    dt = float(cmd[cmd.index("--dt") + 1].split()[0]) * 1e-3
+    rate = float(cmd[cmd.index("--rate") + 1])
+    return (os.path.getmtime(summ) > os.path.getmtime(binary) and s.get("overrides") == sets
+            and math.isclose(s.get("dt_s", 0), dt) and math.isclose(s.get("output_rate_hz", 0), rate)
+            and len(cmd) == 9 + 2 * len(sets))
+
+
+def vdtest_run(binary, row, dt_ms, outdir, args, diag, reuse=False):
+    """One `vdtest run`; returns the run's record (summary or n/a)."""
+    cmd = run_cmd(binary, row, dt_ms, outdir, args, diag)
+    rec = {"dt_ms": dt_ms, "dir": outdir, "cmd": cmd}
+    summ = os.path.join(outdir, "summary.json")
+    if reuse and reusable(binary, cmd, outdir):
+        with open(summ, encoding="utf-8") as f:
+            rec["summary"] = json.load(f)
+        rec.update({"status": "ok", "exit": 0 if rec["summary"]["verdict"] == "pass" else 1,
+                    "reused": True})
+        return rec
+    for old in (outdir, outdir + ".stamp"):
+        if os.path.isdir(old):
+            shutil.rmtree(old)
+        elif os.path.exists(old):
+            os.remove(old)
+    os.makedirs(os.path.dirname(outdir), exist_ok=True)
+    p = subprocess.run(cmd, cwd=SRC, capture_output=True, text=True)
+    rec["exit"] = p.returncode
     if p.returncode in (0, 1) and os.path.exists(summ):
         with open(summ, encoding="utf-8") as f:
             rec["summary"] = json.load(f)
         rec["status"] = "ok"
+        with open(outdir + ".stamp", "w", encoding="utf-8") as f:
+            json.dump(stamp(binary, cmd), f)
     else:
         lines = [ln for ln in p.stderr.splitlines() if ln and not ln.startswith("Try ")]
         why = lines[0] if lines else "exit %d" % p.returncode
@@ -255,7 +300,9 @@ def trace_figure(cmp):
             worst = (s["name"], r, s["max_excess_t"])
     firsts = [(s["first"]["t"], s["name"]) for s in out if s.get("first")]
     first = min(firsts) if firsts else None
+    checked = sum(s["checked"] for s in cmp["signals"])
     return {"signals": cmp["signals_compared"], "outside": len(out),
+            "samples_outside": sum(s["outside"] for s in cmp["signals"]) / checked if checked else 0.0,
             "outside_names": [s["name"] for s in out],
             "worst_signal": worst[0] if worst else None,
             "worst_excess": worst[1] if worst else 0.0,
@@ -284,32 +331,61 @@ def kpi_figures(row, tol, ref_sum, run_sum, cmp):
     return kpis, mismatches
 
 
-def diag_figure(path):
-    """First intervention and number of starts per controller, gear shifts."""
+def diag_read(path):
+    """The diagnostic trace: {time in us: (ctl bits, modes, gear, engine_rps)}."""
+    rows = {}
     with gzip.open(os.path.join(path, "trace.csv.gz"), "rt", encoding="utf-8") as f:
         rd = csv.reader(f)
-        head = next(rd)
+        ix = {n: i for i, n in enumerate(next(rd))}
         next(rd)
-        ix = {n: i for i, n in enumerate(head)}
-        first = {name: None for _, name in CTL_BITS}
-        starts = {name: 0 for _, name in CTL_BITS}
-        shifts, prev_bits, prev_gear = [], 0, None
         for r in rd:
-            t, bits, gear = float(r[0]), int(float(r[ix["ctl_active"]])), int(float(r[ix["gear"]]))
-            for bit, name in CTL_BITS:
-                if bits & bit and not prev_bits & bit:
-                    starts[name] += 1
-                    if first[name] is None:
-                        first[name] = t
-            if prev_gear is not None and gear != prev_gear:
-                shifts.append([t, prev_gear, gear])
-            prev_bits, prev_gear = bits, gear
+            rows[round(float(r[0]) * 1e6)] = (
+                int(float(r[ix["ctl_active"]])),
+                tuple(int(float(r[ix["mode_" + w]])) for w in WHEELS),
+                int(float(r[ix["gear"]])), float(r[ix["engine_rps"]]))
+    return rows
+
+
+def diag_figure(rows):
+    """First intervention and number of starts per controller, gear shifts."""
+    first = {name: None for _, name in CTL_BITS}
+    starts = {name: 0 for _, name in CTL_BITS}
+    shifts, prev_bits, prev_gear = [], 0, None
+    for us in sorted(rows):
+        bits, _, gear, _ = rows[us]
+        for bit, name in CTL_BITS:
+            if bits & bit and not prev_bits & bit:
+                starts[name] += 1
+                if first[name] is None:
+                    first[name] = us * 1e-6
+        if prev_gear is not None and gear != prev_gear:
+            shifts.append([us * 1e-6, prev_gear, gear])
+        prev_bits, prev_gear = bits, gear
     return {"first": first, "starts": starts, "shifts": shifts}
+
+
+def diag_diff(ref, run):
+    """The first sample (at the times both traces have) where a controller
+    decides otherwise than in the reference: the active bits or a wheel's
+    hydraulic mode, or the gear; with both engine speeds there."""
+    for us in sorted(set(ref) & set(run)):
+        a, b = ref[us], run[us]
+        if a[:3] != b[:3]:
+            what = []
+            if a[0] != b[0]:
+                what.append("ctl_active %d (reference %d)" % (b[0], a[0]))
+            what += ["mode_%s %d (reference %d)" % (w, y, x)
+                     for w, x, y in zip(WHEELS, a[1], b[1]) if x != y]
+            if a[2] != b[2]:
+                what.append("gear %d (reference %d)" % (b[2], a[2]))
+            return {"t": us * 1e-6, "what": ", ".join(what), "engine_rps": b[3],
+                    "engine_rps_ref": a[3]}
+    return None
 
 
 def evaluate(row, ref, run, cmp, tol, mism):
     """The record of one run at one step against the reference."""
-    rec = {k: run[k] for k in ("dt_ms", "status", "exit") if k in run}
+    rec = {k: run[k] for k in ("dt_ms", "status", "exit", "reused") if k in run}
     if run.get("reason"):
         rec["reason"] = run["reason"]
     if run["status"] != "ok" or ref["status"] != "ok":
@@ -357,6 +433,8 @@ def plan(rows, a):
         jobs.append((r, "ref", a.ref, a.ref_vdtest, a.ref_args, False))
         if r["default_model"] and a.ref_check:
             jobs.append((r, "refcheck", a.ref_check, a.ref_vdtest, a.ref_args, False))
+            if a.diag:
+                jobs.append((r, "diag-refcheck", a.ref_check, a.ref_vdtest, a.ref_args, True))
         for dt in a.steps:
             jobs.append((r, fmt_ms(dt), dt, a.vdtest, a.args, False))
             if a.diag and r["rate"] >= 100:
@@ -373,7 +451,8 @@ def plan(rows, a):
 def study(rows, a):
     results = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        futs = {ex.submit(vdtest_run, b, r, dt, run_dir(a.work, r, lab), args, diag): (r["id"], lab)
+        futs = {ex.submit(vdtest_run, b, r, dt, run_dir(a.work, r, lab), args, diag, a.reuse):
+                (r["id"], lab)
                 for r, lab, dt, b, args, diag in plan(rows, a)}
         for fu in concurrent.futures.as_completed(futs):
             results[futs[fu]] = fu.result()
@@ -406,18 +485,28 @@ def collect(rows, a, results, ex):
                             (["refcheck"] if (r["id"], "refcheck") in results else [])]:
             if res["status"] == "error":
                 errors.append("%s at %g ms: %s" % (r["id"], res["dt_ms"], res.get("reason")))
+        diags = {lab: diag_read(res["dir"]) for (rid, lab), res in results.items()
+                 if rid == r["id"] and lab.startswith("diag-") and res["status"] == "ok"}
         for dt in a.steps:
             lab = fmt_ms(dt)
             cmp = cmps[(r["id"], lab)].result() if (r["id"], lab) in cmps else {}
             e = evaluate(r, ref, results[(r["id"], lab)], cmp, tol, mism)
-            if (r["id"], "diag-" + lab) in results and results[(r["id"], "diag-" + lab)]["status"] == "ok":
-                e["controllers"] = diag_figure(results[(r["id"], "diag-" + lab)]["dir"])
+            d = diags.get("diag-" + lab)
+            if d is not None:
+                e["controllers"] = diag_figure(d)
+                if diags.get("diag-ref") is not None:
+                    e["controllers"]["first_difference"] = diag_diff(diags["diag-ref"], d)
             rec["runs"].append(e)
-        if (r["id"], "diag-ref") in results and results[(r["id"], "diag-ref")]["status"] == "ok":
-            rec["ref"]["controllers"] = diag_figure(results[(r["id"], "diag-ref")]["dir"])
+        if diags.get("diag-ref") is not None:
+            rec["ref"]["controllers"] = diag_figure(diags["diag-ref"])
         if (r["id"], "refcheck") in cmps:
             rec["refcheck"] = evaluate(r, ref, results[(r["id"], "refcheck")],
                                        cmps[(r["id"], "refcheck")].result(), tol, mism)
+            d = diags.get("diag-refcheck")
+            if d is not None:
+                rec["refcheck"]["controllers"] = diag_figure(d)
+                if diags.get("diag-ref") is not None:
+                    rec["refcheck"]["controllers"]["first_difference"] = diag_diff(diags["diag-ref"], d)
         rec["order"] = orders(rec, a.steps)
         out.append(rec)
     return out, mism, errors
@@ -499,6 +588,25 @@ def cell_summary(run):
     return s
 
 
+def ctl_line(r, run, c):
+    """A row of the controllers' table."""
+    tr = run.get("trace") or {}
+    is_ref = run is r["ref"]
+    if is_ref:
+        leaves = "(reference)"
+    elif tr.get("first_t") is not None:
+        leaves = "%.2f s (%s)" % (tr["first_t"], tr["first_signal"])
+    else:
+        leaves = "never"
+    d = c.get("first_difference")
+    other = "(reference)" if is_ref else "none" if d is None else \
+        "%.3f s: %s; %.1f (%.1f) rad/s" % (d["t"], d["what"], d["engine_rps"], d["engine_rps_ref"])
+    firsts = ["%s (%d)" % ("%.3f" % c["first"][n] if c["first"][n] is not None else "—",
+                           c["starts"][n]) for n in ("ESC", "TCS", "ABS")]
+    return "| %s | %g ms | %s | %d | %s | %s |" % (r["id"], run["dt_ms"], " | ".join(firsts),
+                                                   len(c["shifts"]), other, leaves)
+
+
 def markdown(rows, meta, steps):
     L = []
     L.append("Measured **%s** with `%s` (commit %s, vdtest %s), reference %g ms%s, "
@@ -532,26 +640,21 @@ def markdown(rows, meta, steps):
     ctl = [r for r in rows if r["id"].startswith("esc/") and r["ref"].get("controllers")]
     if ctl:
         L.append("")
-        L.append("The default model's controllers: first intervention (s) and number of "
-                 "starts (ctl_active), gear shifts, and the first time a golden signal "
-                 "leaves the reference's tube:")
+        L.append("The default model's controllers (`ctl_active`, the hydraulic unit's modes "
+                 "and the gear at 1 kHz): the first ESC, TCS and ABS intervention (s) and how "
+                 "often each starts, the gear shifts, the first sample where a controller decides "
+                 "otherwise than in the reference (the engine speed there, reference in "
+                 "brackets), and the first time a golden signal leaves the reference's tube:")
         L.append("")
-        L.append("| row | dt | ESC first (starts) | TCS first (starts) | ABS first (starts) | shifts | leaves the tube |")
-        L.append("|---|---|---|---|---|---|---|")
+        L.append("| row | dt | ESC first (starts) | TCS first (starts) | ABS first (starts) | "
+                 "shifts | first other decision | leaves the tube |")
+        L.append("|---|---|---|---|---|---|---|---|")
         for r in ctl:
-            for lab, run in [("%g ms" % r["ref"]["dt_ms"], r["ref"])] + \
-                    [("%g ms" % x["dt_ms"], x) for x in r["runs"]]:
+            runs = [r["ref"]] + ([r["refcheck"]] if r.get("refcheck") else []) + r["runs"]
+            for run in sorted(runs, key=lambda x: x["dt_ms"]):
                 c = run.get("controllers")
-                if not c:
-                    continue
-                tr = run.get("trace") or {}
-                ft = ("%.2f s (%s)" % (tr["first_t"], tr["first_signal"])) if tr.get("first_t") is not None else \
-                    ("reference" if run is r["ref"] else "never")
-                L.append("| %s | %s | %s | %s | %s | %d | %s |" % (
-                    r["id"], lab,
-                    *["%s (%d)" % ("%.3f" % c["first"][n] if c["first"][n] is not None else "—",
-                                   c["starts"][n]) for n in ("ESC", "TCS", "ABS")],
-                    len(c["shifts"]), ft))
+                if c:
+                    L.append(ctl_line(r, run, c))
     L.append("")
     L.append("<details><summary>Every KPI: reference value, tolerance, error/tolerance per "
              "step, measured order</summary>")
@@ -613,6 +716,9 @@ def parse_args(argv):
     p.add_argument("--skip", help="row ids or patterns to leave out")
     p.add_argument("--out", help="markdown file to write the tables into (between markers)")
     p.add_argument("--work", default=os.path.join(SRC, "build", "accuracy"))
+    p.add_argument("--reuse", action="store_true",
+                   help="keep the runs of an earlier study in --work that match (same command and "
+                        "binary file)")
     p.add_argument("--no-diag", dest="diag", action="store_false",
                    help="no second run with the controllers' signals")
     a = p.parse_args(argv)
