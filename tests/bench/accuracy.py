@@ -368,7 +368,9 @@ def diag_diff(ref, run):
     """The first sample (at the times both traces have) where a controller
     decides otherwise than in the reference: the active bits or a wheel's
     hydraulic mode, or the gear; with both engine speeds there."""
-    for us in sorted(set(ref) & set(run)):
+    common = sorted(set(ref) & set(run))
+    ndiff = sum(1 for us in common if ref[us][:3] != run[us][:3])
+    for us in common:
         a, b = ref[us], run[us]
         if a[:3] != b[:3]:
             what = []
@@ -379,7 +381,7 @@ def diag_diff(ref, run):
             if a[2] != b[2]:
                 what.append("gear %d (reference %d)" % (b[2], a[2]))
             return {"t": us * 1e-6, "what": ", ".join(what), "engine_rps": b[3],
-                    "engine_rps_ref": a[3]}
+                    "engine_rps_ref": a[3], "samples_differing": ndiff, "samples": len(common)}
     return None
 
 
@@ -588,6 +590,14 @@ def cell_summary(run):
     return s
 
 
+def verdict_cell(run):
+    if not run.get("kpis"):
+        return "n/a" if run["status"] == "n/a" else "—"
+    changed = run["verdict_changed"] or run["reason_changed"] or run["cones_changed"]
+    text = run["verdict"] + ((": " + run["reason_text"][:60]) if run["reason_text"] else "")
+    return "**%s**" % text if changed else run["verdict"]
+
+
 def ctl_line(r, run, c):
     """A row of the controllers' table."""
     tr = run.get("trace") or {}
@@ -600,7 +610,9 @@ def ctl_line(r, run, c):
         leaves = "never"
     d = c.get("first_difference")
     other = "(reference)" if is_ref else "none" if d is None else \
-        "%.3f s: %s; %.1f (%.1f) rad/s" % (d["t"], d["what"], d["engine_rps"], d["engine_rps_ref"])
+        "%.3f s: %s; %.1f (%.1f) rad/s; %.1f %% of the samples differ" % (
+            d["t"], d["what"], d["engine_rps"], d["engine_rps_ref"],
+            100.0 * d["samples_differing"] / d["samples"])
     firsts = ["%s (%d)" % ("%.3f" % c["first"][n] if c["first"][n] is not None else "—",
                            c["starts"][n]) for n in ("ESC", "TCS", "ABS")]
     return "| %s | %g ms | %s | %d | %s | %s |" % (r["id"], run["dt_ms"], " | ".join(firsts),
@@ -675,6 +687,11 @@ def markdown(rows, meta, steps):
                 r["id"], n, "%.6g" % ref if is_num(ref) else "null",
                 "%.3g" % tol if tol is not None else "—", " | ".join(cells),
                 "%.1f" % o if o is not None else "—"))
+        if any(run.get("verdict_changed") or run.get("reason_changed") or run.get("cones_changed")
+               for run in r["runs"]):
+            L.append("| %s | *verdict* | %s | | %s | |" % (
+                r["id"], r["ref"].get("verdict", "—"),
+                " | ".join(verdict_cell(run) for run in r["runs"])))
     L.append("")
     L.append("</details>")
     na = [(r["id"], run["dt_ms"], run["reason"]) for r in rows for run in r["runs"]
