@@ -3,10 +3,11 @@
 reference run at a fine step (issue 15; docs/performance.md "Accuracy per
 step").
 
-usage: accuracy.py [--vdtest BIN] [--ref-vdtest BIN] [--args "..."]
+usage: accuracy.py [--vdtest BIN] [--args "..."]
                    [--ref-args "..."] [--steps 2,1,0.5,0.25] [--ref 0.05]
                    [--ref-check 0.025] [--jobs 2] [--only PATTERNS]
                    [--skip PATTERNS] [--out FILE.md] [--work DIR] [--no-diag]
+                   [--ref-vdtest BIN] [--reuse]
 
 For every scenario of scenarios/*.yaml (row NAME, golden golden/NAME) and
 scenarios/mf/*.yaml (row mf/NAME, golden golden/mf/NAME), and for the
@@ -39,7 +40,11 @@ golden's trace rate (as `vdtest check` runs it). Then, per run:
 
 A step the binary refuses (a controller period not a multiple of it, a
 trace rate not a whole number of steps) is recorded "n/a" with the
-binary's reason. For the default-model rows the reference itself is run
+binary's reason. The reference runs use --ref-vdtest and --ref-args
+(default: --vdtest and none; --args goes to the step runs only, so that a
+scheme switch is measured against the fine reference of the shipped
+scheme). --reuse keeps the runs of an earlier study in DIR made by the
+same command. For the default-model rows the reference itself is run
 again at --ref-check (ms) and compared with it: is the reference
 converged?
 
@@ -208,30 +213,25 @@ def run_cmd(binary, row, dt_ms, outdir, args, diag):
     return cmd
 
 
-def stamp(binary, cmd):
-    """What a reused run must match: the command and the binary's file."""
-    st = os.stat(binary)
-    return {"cmd": cmd, "binary_size": st.st_size, "binary_mtime": st.st_mtime}
-
-
-def reusable(binary, cmd, outdir):
-    """--reuse: a finished run of the same command by the same binary file
-    (its stamp), or without a stamp one written after the binary whose
-    summary has the same step, rate and --set options."""
+def reusable(cmd, outdir):
+    """--reuse: a finished run of the same command (its .stamp file), or,
+    without a stamp, one whose summary has the same step, rate and --set
+    options. The binary file is not compared: every commit relinks it (the
+    git hash is built in), so --reuse is for a change of this script or of
+    the study's selection, not of the model."""
     summ = os.path.join(outdir, "summary.json")
     if not os.path.exists(summ):
         return False
     if os.path.exists(outdir + ".stamp"):
         with open(outdir + ".stamp", encoding="utf-8") as f:
-            return json.load(f) == stamp(binary, cmd)
+            return json.load(f) == {"cmd": cmd}
     with open(summ, encoding="utf-8") as f:
         s = json.load(f)
     sets = [cmd[i + 1] for i in range(len(cmd) - 1) if cmd[i] == "--set"]
     dt = float(cmd[cmd.index("--dt") + 1].split()[0]) * 1e-3
     rate = float(cmd[cmd.index("--rate") + 1])
-    return (os.path.getmtime(summ) > os.path.getmtime(binary) and s.get("overrides") == sets
-            and math.isclose(s.get("dt_s", 0), dt) and math.isclose(s.get("output_rate_hz", 0), rate)
-            and len(cmd) == 9 + 2 * len(sets))
+    return (s.get("overrides") == sets and math.isclose(s.get("dt_s", 0), dt)
+            and math.isclose(s.get("output_rate_hz", 0), rate) and len(cmd) == 9 + 2 * len(sets))
 
 
 def vdtest_run(binary, row, dt_ms, outdir, args, diag, reuse=False):
@@ -239,7 +239,7 @@ def vdtest_run(binary, row, dt_ms, outdir, args, diag, reuse=False):
     cmd = run_cmd(binary, row, dt_ms, outdir, args, diag)
     rec = {"dt_ms": dt_ms, "dir": outdir, "cmd": cmd}
     summ = os.path.join(outdir, "summary.json")
-    if reuse and reusable(binary, cmd, outdir):
+    if reuse and reusable(cmd, outdir):
         with open(summ, encoding="utf-8") as f:
             rec["summary"] = json.load(f)
         rec.update({"status": "ok", "exit": 0 if rec["summary"]["verdict"] == "pass" else 1,
@@ -258,7 +258,7 @@ def vdtest_run(binary, row, dt_ms, outdir, args, diag, reuse=False):
             rec["summary"] = json.load(f)
         rec["status"] = "ok"
         with open(outdir + ".stamp", "w", encoding="utf-8") as f:
-            json.dump(stamp(binary, cmd), f)
+            json.dump({"cmd": cmd}, f)
     else:
         lines = [ln for ln in p.stderr.splitlines() if ln and not ln.startswith("Try ")]
         why = lines[0] if lines else "exit %d" % p.returncode
@@ -694,7 +694,7 @@ def markdown(rows, meta, steps):
                 " | ".join(verdict_cell(run) for run in r["runs"])))
     L.append("")
     L.append("</details>")
-    na = [(r["id"], run["dt_ms"], run["reason"]) for r in rows for run in r["runs"]
+    na = [(r["id"], run["dt_ms"], run["reason"]) for r in rows for run in [r["ref"]] + r["runs"]
           if run["status"] != "ok" and run.get("reason")]
     if na:
         L.append("")
@@ -734,8 +734,8 @@ def parse_args(argv):
     p.add_argument("--out", help="markdown file to write the tables into (between markers)")
     p.add_argument("--work", default=os.path.join(SRC, "build", "accuracy"))
     p.add_argument("--reuse", action="store_true",
-                   help="keep the runs of an earlier study in --work that match (same command and "
-                        "binary file)")
+                   help="keep the runs of an earlier study in --work made by the same command "
+                        "(the binary file is not compared)")
     p.add_argument("--no-diag", dest="diag", action="store_false",
                    help="no second run with the controllers' signals")
     a = p.parse_args(argv)

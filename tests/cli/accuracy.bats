@@ -43,6 +43,17 @@ print("ok")
 EOF
     [ "$status" -eq 0 ]
     [ "$output" = ok ]
+    # --reuse keeps every run (same command) and gives the same numbers
+    cp "$W/accuracy.json" "$W/first.json"
+    run acc --reuse
+    [ "$status" -eq 0 ]
+    run python3 - "$W/first.json" "$W/accuracy.json" <<'EOF'
+import json, sys
+a, b = (json.load(open(p))["rows"] for p in sys.argv[1:])
+assert all(r["reused"] for row in b for r in row["runs"]), b
+assert [x["runs"][0]["kpis"] for x in a] == [x["runs"][0]["kpis"] for x in b]
+EOF
+    [ "$status" -eq 0 ]
     # the markdown table says so: no bold ratio, no n/a
     grep -q '^| step-steer-80 | 0.00 / 0 |' "$W/accuracy.md"
     ! grep '^|' "$W/accuracy.md" | grep -q '\*\*'
