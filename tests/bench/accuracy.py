@@ -719,20 +719,28 @@ def write_out(path, text):
 
 
 def parse_args(argv):
-    p = argparse.ArgumentParser(description="accuracy per step against a fine reference")
-    p.add_argument("--vdtest", default=os.path.join(SRC, "build", "vdtest"))
+    p = argparse.ArgumentParser(
+        description="every shipped scenario's KPIs and traces at several steps against a fine "
+                    "reference, as multiples of the goldens' tolerances (docs/performance.md, "
+                    "\"Accuracy per step\")")
+    p.add_argument("--vdtest", default=os.path.join(SRC, "build", "vdtest"),
+                   help="the binary of the step runs (default: build/vdtest)")
     p.add_argument("--ref-vdtest", help="binary of the reference runs (default: --vdtest)")
-    p.add_argument("--args", default="", help="arguments added to every step run")
+    p.add_argument("--args", default="",
+                   help="options added to every step run (not the reference's), e.g. "
+                        "\"--set simulation.X=Y\"")
     p.add_argument("--ref-args", default="", help="arguments added to the reference runs")
-    p.add_argument("--steps", default="2,1,0.5,0.25", help="steps in ms, comma separated")
-    p.add_argument("--ref", type=float, default=0.05, help="reference step in ms")
+    p.add_argument("--steps", default="2,1,0.5,0.25",
+                   help="steps in ms, comma separated (default 2,1,0.5,0.25)")
+    p.add_argument("--ref", type=float, default=0.05, help="reference step in ms (default 0.05)")
     p.add_argument("--ref-check", default="0.025",
                    help="second reference step (ms) for the default-model rows; '' for none")
-    p.add_argument("--jobs", "-j", type=int, default=2)
+    p.add_argument("--jobs", "-j", type=int, default=2, help="runs at a time (default 2)")
     p.add_argument("--only", help="row ids or patterns, comma separated (mf/*, esc/*, ...)")
     p.add_argument("--skip", help="row ids or patterns to leave out")
     p.add_argument("--out", help="markdown file to write the tables into (between markers)")
-    p.add_argument("--work", default=os.path.join(SRC, "build", "accuracy"))
+    p.add_argument("--work", default=os.path.join(SRC, "build", "accuracy"),
+                   help="runs, accuracy.json, accuracy.csv, accuracy.md (default build/accuracy)")
     p.add_argument("--reuse", action="store_true",
                    help="keep the runs of an earlier study in --work made by the same command "
                         "(the binary file is not compared)")
