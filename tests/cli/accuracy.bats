@@ -95,8 +95,9 @@ EOF
 }
 
 @test "accuracy: a refused step is n/a with the binary's reason, not a hidden row" {
-    # sine-with-dwell's ABS runs every 1 ms: 2 ms is refused by vdtest run
-    ROWS=sine-with-dwell
+    # braking-100-0-valve-abs's ABS runs every 1 ms: 2 ms is refused by
+    # vdtest run (a short stop: cheap under valgrind too)
+    ROWS=braking-100-0-valve-abs
     run acc --steps 2
     [ "$status" -eq 0 ]
     run python3 - "$W/accuracy.json" <<'EOF'
@@ -108,7 +109,7 @@ print(run["reason"])
 EOF
     [ "$status" -eq 0 ]
     [[ "$output" == *"period 1 ms of controller abs is not a multiple of it"* ]]
-    grep -q '^| sine-with-dwell | n/a |' "$W/accuracy.md"
+    grep -q '^| braking-100-0-valve-abs | n/a |' "$W/accuracy.md"
 }
 
 @test "accuracy: --out writes only between the markers, and refuses a file without them" {
