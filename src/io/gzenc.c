@@ -58,6 +58,26 @@ static void put32le(unsigned char *o, uint32_t v)
     o[3] = (unsigned char)(v >> 24);
 }
 
+/* One code (its bits in the low 16, its length above) onto the pending
+ * bits, and the low 32 pending bits out once there are that many: the
+ * writers' inner loops, inlined (the locals stay in registers). */
+static inline void put_code(uint64_t *b, int *nb, uint32_t e)
+{
+    *b |= (uint64_t)(e & 0xffffu) << *nb;
+    *nb += (int)(e >> 16);
+}
+
+static inline void spill32(uint64_t *b, int *nb, unsigned char **o)
+{
+    if (*nb >= 32) {
+        put32le(*o, (uint32_t)*b);
+        *o += 4;
+        *b >>= 32;
+        *nb -= 32;
+    }
+}
+
+
 /* ---- Huffman codes --------------------------------------------------------------- */
 
 /* Optimal code lengths for freq[0..n) (n <= NLIT), no longer than maxbits;
@@ -355,16 +375,9 @@ static size_t write_pairs(bitw *w, const block_codes *bc, const unsigned char *i
     for (; i + 3 < n; i += 4) {
         uint32_t e0 = pair[dense[in[i]] << 5 | dense[in[i + 1]]];
         uint32_t e1 = pair[dense[in[i + 2]] << 5 | dense[in[i + 3]]];
-        b |= (uint64_t)(e0 & 0xffffu) << nb;
-        nb += (int)(e0 >> 16);
-        b |= (uint64_t)(e1 & 0xffffu) << nb;
-        nb += (int)(e1 >> 16);
-        if (nb >= 32) {
-            put32le(o, (uint32_t)b);
-            o += 4;
-            b >>= 32;
-            nb -= 32;
-        }
+        put_code(&b, &nb, e0);
+        put_code(&b, &nb, e1);
+        spill32(&b, &nb, &o);
     }
     w->b = b;
     w->n = nb;
@@ -391,39 +404,22 @@ static void write_literals(bitw *w, const block_codes *bc, const unsigned char *
         for (; i + 3 < n; i += 4) {
             uint32_t e0 = tab[in[i]], e1 = tab[in[i + 1]];
             uint32_t e2 = tab[in[i + 2]], e3 = tab[in[i + 3]];
-            b |= (uint64_t)(e0 & 0xffffu) << nb;
-            nb += (int)(e0 >> 16);
-            b |= (uint64_t)(e1 & 0xffffu) << nb;
-            nb += (int)(e1 >> 16);
-            b |= (uint64_t)(e2 & 0xffffu) << nb;
-            nb += (int)(e2 >> 16);
-            b |= (uint64_t)(e3 & 0xffffu) << nb;
-            nb += (int)(e3 >> 16);
-            if (nb >= 32) {
-                put32le(o, (uint32_t)b);
-                o += 4;
-                b >>= 32;
-                nb -= 32;
-            }
+            put_code(&b, &nb, e0);
+            put_code(&b, &nb, e1);
+            put_code(&b, &nb, e2);
+            put_code(&b, &nb, e3);
+            spill32(&b, &nb, &o);
         }
     }
     for (; i + 1 < n; i += 2) { /* two codes (<= 30 bits) per check */
         uint32_t e0 = tab[in[i]], e1 = tab[in[i + 1]];
-        b |= (uint64_t)(e0 & 0xffffu) << nb;
-        nb += (int)(e0 >> 16);
-        b |= (uint64_t)(e1 & 0xffffu) << nb;
-        nb += (int)(e1 >> 16);
-        if (nb >= 32) {
-            put32le(o, (uint32_t)b);
-            o += 4;
-            b >>= 32;
-            nb -= 32;
-        }
+        put_code(&b, &nb, e0);
+        put_code(&b, &nb, e1);
+        spill32(&b, &nb, &o);
     }
     if (i < n) {
         uint32_t e = tab[in[i]];
-        b |= (uint64_t)(e & 0xffffu) << nb;
-        nb += (int)(e >> 16);
+        put_code(&b, &nb, e);
     }
     w->b = b;
     w->n = nb;
