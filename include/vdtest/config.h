@@ -54,6 +54,20 @@ vd_status vd_config_load_vehicle(const char *path, const vd_override *ov, int n_
 vd_status vd_config_load_params(const char *scenario_path, const vd_override *ov, int n_ov,
                                 vd_scenario *sc, vd_vehicle_params *veh, vd_param_list *params,
                                 vd_errlist *errs);
+/* Files parsed once for many loads (a sweep worker loads the same base
+ * scenario and vehicle for every point): vd_config_load_cached reads and
+ * parses a file (and its base: files) only the first time, keeps the tree,
+ * and applies each load's overrides to a copy of the path they change
+ * (the kept tree never changes). Binding, checks and messages are those of
+ * vd_config_load_params: FILE:LINE:COL positions included. The files are
+ * read once: a file edited after the first load is not seen. */
+typedef struct vd_config_cache vd_config_cache;
+vd_config_cache *vd_config_cache_new(void); /* NULL: out of memory */
+void vd_config_cache_free(vd_config_cache *cache);
+/* vd_config_load_params through cache (NULL: none). */
+vd_status vd_config_load_cached(vd_config_cache *cache, const char *scenario_path,
+                                const vd_override *ov, int n_ov, vd_scenario *sc,
+                                vd_vehicle_params *veh, vd_param_list *params, vd_errlist *errs);
 vd_status vd_config_load_vehicle_params(const char *path, const vd_override *ov, int n_ov,
                                         vd_vehicle_params *veh, vd_param_list *params,
                                         vd_errlist *errs);

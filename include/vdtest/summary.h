@@ -33,6 +33,10 @@ typedef struct vd_param_list {
     vd_param *v;
     int n, cap;
     int oom; /* an allocation failed: the list is incomplete */
+    /* n_only > 0: list only the paths these --set path patterns name ('*'
+     * one component; a sweep's axes): the loads that fill it skip the rest */
+    const char *const *only;
+    int n_only;
 } vd_param_list;
 
 /* Append a copy of the strings (as_written may be NULL); sets l->oom on

@@ -231,6 +231,8 @@ typedef struct vd_sweep_runner {
     vd_override *ov;
     const char **ov_text;
     char **ov_buf;
+    vd_config_cache *cache;  /* the base scenario and vehicle parsed once */
+    const char **axis_paths; /* the parameters listed for values_si */
 } vd_sweep_runner;
 
 vd_status vd_sweep_runner_init(vd_sweep_runner *r);
@@ -280,6 +282,13 @@ vd_status vd_sweep_execute(const vd_sweep_exec *x, vd_sweep_stats *stats, vd_err
  * (a worker of a killed sweep, dying): waited for a few seconds, then left
  * in place with a note on stderr. Call it holding DIR's lock. */
 void vd_sweep_clean_tmp(const char *dir);
+
+/* The point files reach the disk: syncfs of DIR's file system (sync()
+ * where there is none). The workers write their point files without an
+ * fsync each (a point costs a few syscalls, not a disk flush); the sweep
+ * calls this once before results.csv, so that a table on disk is only ever
+ * built from point files on disk. */
+vd_status vd_sweep_sync_dir(const char *dir, vd_error *err);
 
 /* "DIR/points/NNNNNN.json" into buf; -1 when it does not fit. */
 int vd_sweep_point_path(char *buf, size_t n, const char *dir, long long id);

@@ -457,10 +457,17 @@ static int finish_sweep(sweep_ctx *c, const vd_sweep_stats *stats, int jobs)
                 stats->write_failed ? "; stopped at the first write that failed" : "");
         return VD_EXIT_INTERNAL;
     }
+    vd_error err;
+    /* the point files (written without an fsync each, also by an earlier,
+     * killed run) on disk before a table is built from them */
+    if (vd_sweep_sync_dir(c->points_dir, &err) != VD_OK) {
+        vd_print_error(&err);
+        fprintf(stderr, "%s: the point files could not be synced; no results.csv\n", c->sw.name);
+        return VD_EXIT_INTERNAL;
+    }
     vd_sweep_table_init(&c->t, &c->m, c->shard.first, c->shard.end);
     const char *dirs[1] = {c->dir};
     long long bad_id = -1;
-    vd_error err;
     if (read_table(&c->t, dirs, NULL, c->shard.first, c->a.traces, &bad_id, &err) != VD_OK) {
         vd_print_error(&err);
         fprintf(stderr, "%s: point %lld has no valid result; no results.csv\n", c->sw.name,

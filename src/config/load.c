@@ -120,6 +120,7 @@ typedef struct loader {
     /* vd_config_*_params: the bound trees, for where each value came from */
     int keep;
     cfg_node *sc_root, *veh_root;
+    vd_config_cache *cache; /* parsed files kept across loads, or NULL */
 } loader;
 
 /* The chain of `base:` files being loaded, innermost last (cycles). */
@@ -799,6 +800,165 @@ static int load_tree(loader *l, const char *path, int fi, int rank, const cfg_no
     return r2;
 }
 
+/* ---- parsed files kept across loads (vd_config_cache) ----------------------- */
+/* A file's tree after its base: files are merged, as load_tree made it, and
+ * the error files that load registered (its base files), so that a later
+ * load that registers the same files in the same order finds every node's
+ * file index (cfg_node.fi) naming the same file. */
+#define CACHE_MAX 16
+typedef struct cache_ent {
+    char *path;
+    int fi, rank, nfiles0; /* the file's index, its rank, files registered before it */
+    int n_new;             /* files its load registered (indices nfiles0 + 1 ...) */
+    char **new_names;
+    int *new_ranks;
+    cfg_node *root;
+    int nodes;
+} cache_ent;
+
+struct vd_config_cache {
+    cache_ent e[CACHE_MAX];
+    int n;
+};
+
+vd_config_cache *vd_config_cache_new(void)
+{
+    return calloc(1, sizeof(vd_config_cache));
+}
+
+static void cache_ent_free(cache_ent *c)
+{
+    for (int i = 0; i < c->n_new; i++)
+        free(c->new_names[i]);
+    free(c->new_names);
+    free(c->new_ranks);
+    free(c->path);
+    cfg_node_unref(c->root);
+    memset(c, 0, sizeof *c);
+}
+
+void vd_config_cache_free(vd_config_cache *c)
+{
+    for (int i = 0; c && i < c->n; i++)
+        cache_ent_free(&c->e[i]);
+    free(c);
+}
+
+/* The binder marks what it reached (bound); a cached tree starts each load
+ * unmarked, as a freshly parsed one does. */
+static void clear_bound(cfg_node *n)
+{
+    n->bound = 0;
+    for (int i = 0; i < n->n; i++) {
+        if (n->e[i].key)
+            clear_bound(n->e[i].key);
+        clear_bound(n->e[i].val);
+    }
+}
+
+/* Every node's file index is fi or one its load registered (lo..hi):
+ * else the tree cannot be reused (its indices depend on earlier loads). */
+static int fi_in(const cfg_node *n, int fi, int lo, int hi)
+{
+    if (n->ov >= 0 || (n->fi != fi && n->fi != -1 && (n->fi < lo || n->fi >= hi)))
+        return 0;
+    for (int i = 0; i < n->n; i++)
+        if ((n->e[i].key && !fi_in(n->e[i].key, fi, lo, hi)) || !fi_in(n->e[i].val, fi, lo, hi))
+            return 0;
+    return 1;
+}
+
+/* A private top-level mapping over the cached one's entries: the overrides
+ * change it, and unshare() copies each shared mapping below it on their
+ * path (its refs are > 1), so the cached tree never changes. */
+static cfg_node *copy_top(loader *l, cfg_node *n)
+{
+    cfg_entry tmp = {NULL, n, 0};
+    n->refs++;
+    cfg_node *c = unshare(l, &tmp);
+    if (!c)
+        cfg_node_unref(n);
+    return c;
+}
+
+static cache_ent *cache_find(loader *l, const char *path, int fi, int rank)
+{
+    vd_config_cache *c = l->cache;
+    for (int i = 0; c && i < c->n; i++) {
+        cache_ent *e = &c->e[i];
+        if (e->fi == fi && e->rank == rank && e->nfiles0 == l->errs.nfiles &&
+            strcmp(e->path, path) == 0)
+            return e;
+    }
+    return NULL;
+}
+
+/* Register the files e's load registered; 0 when each got its index back. */
+static int cache_replay(loader *l, const cache_ent *e)
+{
+    for (int i = 0; i < e->n_new; i++)
+        if (cfg_errs_file(&l->errs, e->new_names[i], e->new_ranks[i]) != e->nfiles0 + i)
+            return -1;
+    return 0;
+}
+
+/* Keep the tree load_tree just made (it registered files nfiles0 .. now);
+ * 1 when kept (the cache holds a reference to its root). */
+static int cache_store(loader *l, const char *path, int fi, int rank, int nfiles0, cfg_tree *t)
+{
+    vd_config_cache *c = l->cache;
+    int hi = l->errs.nfiles;
+    if (!c || c->n == CACHE_MAX || !fi_in(t->root, fi, nfiles0, hi))
+        return 0;
+    cache_ent *e = &c->e[c->n];
+    e->n_new = hi - nfiles0;
+    e->new_names = calloc((size_t)e->n_new + 1, sizeof *e->new_names);
+    e->new_ranks = calloc((size_t)e->n_new + 1, sizeof *e->new_ranks);
+    e->path = vd_strdup(path);
+    int ok = e->new_names && e->new_ranks && e->path;
+    for (int i = 0; ok && i < e->n_new; i++) {
+        e->new_ranks[i] = l->errs.files[nfiles0 + i].rank;
+        ok = (e->new_names[i] = vd_strdup(l->errs.files[nfiles0 + i].name)) != NULL;
+    }
+    if (!ok) {
+        cache_ent_free(e);
+        return 0;
+    }
+    e->fi = fi;
+    e->rank = rank;
+    e->nfiles0 = nfiles0;
+    e->root = t->root;
+    e->nodes = t->nodes;
+    t->root->refs++;
+    c->n++;
+    return 1;
+}
+
+/* load_tree for a file named by the command line or the scenario, through
+ * the cache when the loader has one: a file parsed by an earlier load with
+ * the same files registered before it is not read again. The tree returned
+ * is the caller's to change and free either way. */
+static int load_top(loader *l, const char *path, int fi, int rank, const cfg_node *at,
+                    const char *key, cfg_tree *t)
+{
+    memset(t, 0, sizeof *t);
+    cache_ent *e = cache_find(l, path, fi, rank);
+    if (e && cache_replay(l, e) == 0) {
+        clear_bound(e->root);
+        t->nodes = e->nodes;
+        return (t->root = copy_top(l, e->root)) ? 0 : -1;
+    }
+    int nfiles0 = l->errs.nfiles;
+    if (load_tree(l, path, fi, rank, at, key, t, NULL) != 0)
+        return -1;
+    if (e || !cache_store(l, path, fi, rank, nfiles0, t))
+        return 0;
+    cfg_node *c = copy_top(l, t->root);
+    cfg_node_unref(t->root); /* the cache's reference stays */
+    t->root = c;
+    return c ? 0 : -1;
+}
+
 static void binder_init(cfg_binder *b, loader *l, int fi)
 {
     memset(b, 0, sizeof *b);
@@ -840,7 +1000,7 @@ static void load_vehicle_file(loader *l, const char *path, int rank, const cfg_n
 {
     int fi = cfg_errs_file(&l->errs, path, rank);
     cfg_tree t;
-    if (load_tree(l, path, fi, rank, at, "vehicle", &t, NULL) != 0)
+    if (load_top(l, path, fi, rank, at, "vehicle", &t) != 0)
         return;
     apply_overrides(l, t.root, 1, path);
     cfg_binder b;
@@ -886,14 +1046,15 @@ static vd_status collect(loader *l, const vd_scenario *sc, const vd_vehicle_para
 }
 
 /* ---- public ------------------------------------------------------------------ */
-vd_status vd_config_load_params(const char *scenario_path, const vd_override *ov, int n_ov,
-                                vd_scenario *sc, vd_vehicle_params *veh, vd_param_list *params,
-                                vd_errlist *errs)
+vd_status vd_config_load_cached(vd_config_cache *cache, const char *scenario_path,
+                                const vd_override *ov, int n_ov, vd_scenario *sc,
+                                vd_vehicle_params *veh, vd_param_list *params, vd_errlist *errs)
 {
     loader l;
     memset(&l, 0, sizeof l);
     cfg_errs_init(&l.errs);
     l.keep = params != NULL;
+    l.cache = cache;
     vd_scenario_defaults(sc);
     vd_vehicle_defaults(veh);
     const char *path = scenario_path ? scenario_path : "";
@@ -905,7 +1066,7 @@ vd_status vd_config_load_params(const char *scenario_path, const vd_override *ov
     }
     snprintf(sc->path, sizeof sc->path, "%s", path);
     cfg_tree t;
-    if (load_tree(&l, path, fi, RANK_MAIN, NULL, NULL, &t, NULL) != 0)
+    if (load_top(&l, path, fi, RANK_MAIN, NULL, NULL, &t) != 0)
         return finish(&l, errs);
     apply_overrides(&l, t.root, 0, path);
     cfg_binder b;
@@ -929,6 +1090,13 @@ vd_status vd_config_load_params(const char *scenario_path, const vd_override *ov
     if (params && l.errs.n == 0 && !l.errs.oom)
         collect(&l, sc, veh, params);
     return finish(&l, errs);
+}
+
+vd_status vd_config_load_params(const char *scenario_path, const vd_override *ov, int n_ov,
+                                vd_scenario *sc, vd_vehicle_params *veh, vd_param_list *params,
+                                vd_errlist *errs)
+{
+    return vd_config_load_cached(NULL, scenario_path, ov, n_ov, sc, veh, params, errs);
 }
 
 vd_status vd_config_load(const char *scenario_path, const vd_override *ov, int n_ov,

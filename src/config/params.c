@@ -157,9 +157,41 @@ static void pathf(char *buf, size_t n, const char *fmt, ...)
 }
 
 /* One parameter; n: the node that gave it (NULL: the default). */
+/* Does the --set path pattern pat ('*' one component) name path, or (below)
+ * a key inside it? */
+static int path_wanted(const char *pat, const char *path, int below)
+{
+    for (;;) {
+        size_t lp = strcspn(pat, "."), lq = strcspn(path, ".");
+        if (!(lp == 1 && pat[0] == '*') && (lp != lq || strncmp(pat, path, lp) != 0))
+            return 0;
+        pat += lp;
+        path += lq;
+        if (!*path)
+            return below || !*pat;
+        if (!*pat)
+            return 0;
+        pat++;
+        path++;
+    }
+}
+
+/* Is path listed (vd_param_list.only), or (below) may a key inside it be? */
+static int wanted(const walk *w, const char *path, int below)
+{
+    if (w->out->n_only <= 0)
+        return 1;
+    for (int i = 0; i < w->out->n_only; i++)
+        if (path_wanted(w->out->only[i], path, below))
+            return 1;
+    return 0;
+}
+
 static void emit(walk *w, const char *path, const char *value, const char *unit,
                  const cfg_node *n, int number)
 {
+    if (!wanted(w, path, 0))
+        return;
     char src[1300];
     source_of(w, n, src, sizeof src);
     const char *written = NULL;
@@ -501,6 +533,8 @@ static void walk_key(walk *w, const vd_key *k, const void *base, const char *pre
         return;
     char path[512], buf[4096], unit[64];
     snprintf(path, sizeof path, "%s%s", prefix, k->name);
+    if (!wanted(w, path, 1))
+        return;
     const cfg_node *n = child(node, k->name);
     const void *f = at(base, k->off);
     const char *u = vd_dim_si_unit(k->dim);

@@ -53,7 +53,10 @@ vd_status vd_sweep_runner_init(vd_sweep_runner *r)
     r->ov = calloc((size_t)n + 1, sizeof *r->ov);
     r->ov_text = calloc((size_t)n + 1, sizeof *r->ov_text);
     r->ov_buf = calloc((size_t)r->sw->n_axes + 1, sizeof *r->ov_buf);
-    if (!r->sc || !r->veh || !r->res || !r->errs || !r->ov || !r->ov_text || !r->ov_buf) {
+    r->cache = vd_config_cache_new();
+    r->axis_paths = calloc((size_t)r->sw->n_axes + 1, sizeof *r->axis_paths);
+    if (!r->sc || !r->veh || !r->res || !r->errs || !r->ov || !r->ov_text || !r->ov_buf ||
+        !r->cache || !r->axis_paths) {
         vd_sweep_runner_free(r);
         return VD_ERR_INTERNAL;
     }
@@ -61,6 +64,8 @@ vd_status vd_sweep_runner_init(vd_sweep_runner *r)
         r->ov[i] = r->sets[i];
         r->ov_text[i] = r->set_texts[i];
     }
+    for (int a = 0; a < r->sw->n_axes; a++)
+        r->axis_paths[a] = r->sw->axes[a].path;
     return VD_OK;
 }
 
@@ -78,6 +83,10 @@ void vd_sweep_runner_free(vd_sweep_runner *r)
     free(r->ov);
     free(r->ov_text);
     free(r->ov_buf);
+    vd_config_cache_free(r->cache);
+    free(r->axis_paths);
+    r->cache = NULL;
+    r->axis_paths = NULL;
     r->sc = NULL;
     r->veh = NULL;
     r->res = NULL;
@@ -188,14 +197,23 @@ static vd_status write_json_now(const char *path, const vd_sweep_runner *r, cons
     write_values_si(&j, sw, p->params);
     vd_summary_keys(&j, &s);
     vd_json_end_object(&j);
-    return vd_json_write_file(&j, path, err);
+    vd_status st;
+    if (j.out.failed)
+        st = vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+    else /* no fsync: the sweep syncs once before its table (vd_sweep_sync_dir) */
+        st = vd_tmp_write_unsynced(path, j.out.p, j.out.len, err);
+    vd_json_free(&j);
+    return st;
 }
 
 /* write_json_now with its temporary locked while it is written: --resume
- * tells a dead writer's temporary from a live one by that lock (tmplock.c). */
+ * tells a dead writer's temporary from a live one by that lock (tmplock.c;
+ * a point file's writer takes it itself). */
 static vd_status write_json(const char *path, const vd_sweep_runner *r, const pinfo *p,
                             int point, vd_error *err)
 {
+    if (point)
+        return write_json_now(path, r, p, point, err);
     vd_tmp_lock h;
     vd_tmp_hold(&h, path);
     vd_status st = write_json_now(path, r, p, point, err);
@@ -376,9 +394,10 @@ vd_status vd_sweep_run_point(vd_sweep_runner *r, long long id, int *verdict, vd_
     p.veh_hash = r->vehicle_sha256;
     memset(r->res, 0, sizeof *r->res);
     vd_scenario_free(r->sc); /* the previous point's tables */
-    vd_param_list params = {0};
-    st = vd_config_load_params(sw->scenario, r->ov, r->n_sets + sw->n_axes, r->sc, r->veh,
-                               &params, r->errs);
+    /* only the axes' parameters (their values in SI: values_si) */
+    vd_param_list params = {.only = r->axis_paths, .n_only = sw->n_axes};
+    st = vd_config_load_cached(r->cache, sw->scenario, r->ov, r->n_sets + sw->n_axes, r->sc,
+                               r->veh, &params, r->errs);
     if (st != VD_OK) {
         char reason[2048];
         load_reason(r->errs, reason, sizeof reason);

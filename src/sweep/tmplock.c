@@ -43,6 +43,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "vdtest/io.h"
 #include "vdtest/sweep.h"
 #include "vdtest/util.h"
 
@@ -127,6 +128,43 @@ void vd_tmp_release(vd_tmp_lock *h)
         unlink(h->path);
     close(h->fd);
     h->fd = -1;
+}
+
+vd_status vd_tmp_write_unsynced(const char *path, const void *data, size_t n, vd_error *err)
+{
+    vd_tmp_lock h;
+    vd_tmp_hold(&h, path);
+    if (h.fd < 0) /* no temporary of our own: io's atomic write, as before */
+        return vd_write_file_atomic(path, data, n, err);
+    const char *what = "write";
+    int e = 0;
+    if (ftruncate(h.fd, 0) != 0 || vd_write_all(h.fd, data, n) != 0)
+        e = errno;
+    else if ((what = "rename", rename(h.path, path) != 0))
+        e = errno;
+    vd_tmp_release(&h); /* removes the temporary when it was not renamed */
+    if (e)
+        return vd_error_set(err, vd_create_status(e), path, 0, 0, "%s of %s failed: %s", what,
+                            h.path, strerror(e));
+    return VD_OK;
+}
+
+vd_status vd_sweep_sync_dir(const char *dir, vd_error *err)
+{
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0)
+        return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "cannot open: %s", strerror(errno));
+#ifdef __linux__
+    int r = syncfs(fd);
+#else
+    sync();
+    int r = 0;
+#endif
+    int e = errno;
+    close(fd);
+    if (r != 0)
+        return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "syncfs failed: %s", strerror(e));
+    return VD_OK;
 }
 
 /* ---- the cleaner --------------------------------------------------------------- */
