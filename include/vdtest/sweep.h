@@ -29,11 +29,35 @@
 #define VD_SWEEP_MAX_AXES 32
 #define VD_SWEEP_MAX_POINTS 1000000LL /* ids print as 6 digits: points/NNNNNN.json */
 
+/* The values of a range axis ({from, to, step} or {from, to, count}),
+ * generated when asked for, never held: value i is from + i*inc (the last,
+ * i = count - 1, `to` itself when counted), printed rounded to decimals
+ * places (vd_sweep_format_number; -1: 15 significant digits), then the
+ * unit (after a blank when space). A 10^6-value axis costs what a 2-value
+ * one does, in the sweep, its manifest and its master. */
+typedef struct vd_sweep_range {
+    int on; /* the axis is a range (its values are NULL) */
+    long long count;
+    double from, inc, to;
+    int counted;
+    int decimals;
+    char unit[48];
+    int space;
+} vd_sweep_range;
+
+/* The longest value text a range prints (the number and its unit). */
+#define VD_SWEEP_VALUE_MAX 512
+
+/* Value i of range r into buf (VD_SWEEP_VALUE_MAX bytes): its length, or -1
+ * when it cannot be printed. */
+int vd_sweep_range_text(const vd_sweep_range *r, long long i, char *buf, size_t n);
+
 /* One swept path. */
 typedef struct vd_sweep_axis {
     char *path;                /* --set path, "vehicle.cg_height" */
     int n;                     /* number of values */
-    char **values;             /* --set values as text ("0.67", "45 km/h") */
+    char **values;             /* --set values as text ("0.67", "45 km/h"); NULL: range */
+    vd_sweep_range range;      /* range.on: the values are generated */
     int dim;                   /* the product dimension (a zip group's axes share one) */
     int line, col;             /* the axis' key in the sweep file */
     int values_osc;            /* its values (first_/last_ positions) are in sw->osc_path */
@@ -67,8 +91,16 @@ void vd_sweep_free(vd_sweep *sw);
 
 /* Index of point id along each dimension (idx[n_dims]). */
 void vd_sweep_point_index(const vd_sweep *sw, long long id, int *idx);
-/* The value of every axis at point id (vals[n_axes], pointers into sw). */
-void vd_sweep_point_values(const vd_sweep *sw, long long id, const char **vals);
+/* Value i of axis a: a->values[i], or a range's printed into buf
+ * (VD_SWEEP_VALUE_MAX bytes; "" when it cannot be printed, which the sweep
+ * file's reading rules out). */
+const char *vd_sweep_axis_value(const vd_sweep_axis *a, long long i, char *buf);
+/* The value of every axis at one point: v[a] points into the sweep or buf. */
+typedef struct vd_sweep_vals {
+    const char *v[VD_SWEEP_MAX_AXES];
+    char buf[VD_SWEEP_MAX_AXES][VD_SWEEP_VALUE_MAX];
+} vd_sweep_vals;
+void vd_sweep_point_values(const vd_sweep *sw, long long id, vd_sweep_vals *out);
 
 /* Load the base scenario with the first point's and the last point's
  * values (plus the extra --set options) through vd_config_load: a wrong
@@ -195,10 +227,11 @@ typedef struct vd_sweep_manifest {
     long long n_points;
     vd_sweep_shard shard;
     int n_axes, n_dims;
-    char **axis_paths; /* n_axes */
-    int *axis_n;       /* values per axis */
-    int *axis_dim;     /* the product dimension of each axis */
-    char ***axis_values;
+    char **axis_paths;          /* n_axes */
+    int *axis_n;                /* values per axis */
+    int *axis_dim;              /* the product dimension of each axis */
+    char ***axis_values;        /* a listed axis's values; NULL for a range */
+    vd_sweep_range *axis_range; /* a range axis's generator (on) */
 } vd_sweep_manifest;
 
 /* Read DIR/manifest.json; errors "DIR/manifest.json: ..." (VD_ERR_INPUT). */
@@ -206,8 +239,9 @@ vd_status vd_sweep_read_manifest(const char *dir, vd_sweep_manifest *m, vd_error
 void vd_sweep_manifest_free(vd_sweep_manifest *m);
 /* A sweep rebuilt from a manifest (for merge: its identity is written again). */
 vd_status vd_sweep_from_manifest(const vd_sweep_manifest *m, vd_sweep *sw);
-/* The value of axis a at point id, from a manifest's axes. */
-const char *vd_sweep_manifest_value(const vd_sweep_manifest *m, int a, long long id);
+/* The value of axis a at point id, from a manifest's axes (a range's
+ * printed into buf, VD_SWEEP_VALUE_MAX bytes). */
+const char *vd_sweep_manifest_value(const vd_sweep_manifest *m, int a, long long id, char *buf);
 
 /* ---- points and the table (point.c) ------------------------------------------- */
 
@@ -233,6 +267,7 @@ typedef struct vd_sweep_runner {
     char **ov_buf;
     vd_config_cache *cache;  /* the base scenario and vehicle parsed once */
     const char **axis_paths; /* the parameters listed for values_si */
+    vd_sweep_vals *vals;     /* the point's values */
 } vd_sweep_runner;
 
 vd_status vd_sweep_runner_init(vd_sweep_runner *r);

@@ -275,14 +275,14 @@ static int load_sweep(sweep_ctx *c)
     if (c->sw.note) /* what of an OpenSCENARIO file is not used, once */
         fprintf(stderr, "vdtest sweep: note: %s\n", c->sw.note);
     if (vd_config_load(c->sw.scenario, a->sets.ov, a->sets.n, c->sc, c->veh, c->errs) != VD_OK) {
-        const char *vals[VD_SWEEP_MAX_AXES];
+        static vd_sweep_vals vals; /* 16 KiB: not on the stack */
         vd_override ov[VD_MAX_SETS + VD_SWEEP_MAX_AXES];
-        vd_sweep_point_values(&c->sw, 0, vals);
+        vd_sweep_point_values(&c->sw, 0, &vals);
         for (int i = 0; i < a->sets.n; i++)
             ov[i] = a->sets.ov[i];
         for (int i = 0; i < c->sw.n_axes; i++) {
             ov[a->sets.n + i].path = c->sw.axes[i].path;
-            ov[a->sets.n + i].value = vals[i];
+            ov[a->sets.n + i].value = vals.v[i];
         }
         vd_scenario_free(c->sc); /* the first try's tables */
         if (vd_config_load(c->sw.scenario, ov, a->sets.n + c->sw.n_axes, c->sc, c->veh,

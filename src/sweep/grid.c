@@ -370,34 +370,52 @@ static int range_by_count(gload *L, const vd_sweep_axis *a, const cfg_node *c, c
     return 0;
 }
 
-/* The range's values as text with the bounds' unit; with a count the last
- * is `to` itself. */
+int vd_sweep_range_text(const vd_sweep_range *r, long long i, char *buf, size_t n)
+{
+    double v = r->from + (double)i * r->inc;
+    if (r->counted && i == r->count - 1)
+        v = r->to;
+    char num[400];
+    int k;
+    if (r->decimals >= 0) {
+        k = vd_sweep_format_number(num, sizeof num, v, r->decimals);
+    } else {
+        k = snprintf(num, sizeof num, "%.15g", v);
+        for (char *cc = num; *cc; cc++)
+            if (*cc == ',')
+                *cc = '.';
+    }
+    if (k < 0)
+        return -1;
+    k = snprintf(buf, n, "%s%s%s", num, r->space ? " " : "", r->unit);
+    return k < 0 || (size_t)k >= n ? -1 : k;
+}
+
+/* The range's generator (nothing per value: vd_sweep_range) with the
+ * bounds' unit; with a count the last value is `to` itself. Its ends must
+ * print (the values between them have no more digits). */
 static int range_values(gload *L, vd_sweep_axis *a, const cfg_node *map, const rnum *from,
                         const rnum *to, const rsteps *rs, int counted)
 {
-    int cap = 0;
-    for (long long i = 0; i < rs->count; i++) {
-        double v = from->v + (double)i * rs->inc;
-        if (counted && i == rs->count - 1)
-            v = to->v;
-        char num[400], text[512];
-        int k;
-        if (rs->decimals >= 0) {
-            k = vd_sweep_format_number(num, sizeof num, v, rs->decimals);
-        } else {
-            k = snprintf(num, sizeof num, "%.15g", v);
-            for (char *cc = num; *cc; cc++)
-                if (*cc == ',')
-                    *cc = '.';
-        }
-        if (k < 0) {
+    vd_sweep_range *r = &a->range;
+    r->count = rs->count;
+    r->from = from->v;
+    r->inc = rs->inc;
+    r->to = to->v;
+    r->counted = counted;
+    r->decimals = rs->decimals;
+    snprintf(r->unit, sizeof r->unit, "%s", from->unit);
+    r->space = from->space;
+    char text[VD_SWEEP_VALUE_MAX];
+    for (int end = 0; end < 2; end++) {
+        long long i = end ? rs->count - 1 : 0;
+        if (vd_sweep_range_text(r, i, text, sizeof text) < 0) {
             gerr(L, map, "%s: value %lld cannot be printed", a->path, i);
             return -1;
         }
-        snprintf(text, sizeof text, "%s%s%s", num, from->space ? " " : "", from->unit);
-        if (add_value(L, a, &cap, text) != 0)
-            return -1;
     }
+    a->n = (int)rs->count;
+    r->on = 1;
     return 0;
 }
 
@@ -851,7 +869,7 @@ void vd_sweep_free(vd_sweep *sw)
     if (!sw)
         return;
     for (int i = 0; i < sw->n_axes; i++) {
-        for (int k = 0; k < sw->axes[i].n; k++)
+        for (int k = 0; sw->axes[i].values && k < sw->axes[i].n; k++)
             free(sw->axes[i].values[k]);
         free(sw->axes[i].values);
         free(sw->axes[i].path);
@@ -1001,12 +1019,21 @@ void vd_sweep_point_index(const vd_sweep *sw, long long id, int *idx)
     }
 }
 
-void vd_sweep_point_values(const vd_sweep *sw, long long id, const char **vals)
+const char *vd_sweep_axis_value(const vd_sweep_axis *a, long long i, char *buf)
+{
+    if (!a->range.on)
+        return a->values[i];
+    if (vd_sweep_range_text(&a->range, i, buf, VD_SWEEP_VALUE_MAX) < 0)
+        buf[0] = '\0';
+    return buf;
+}
+
+void vd_sweep_point_values(const vd_sweep *sw, long long id, vd_sweep_vals *out)
 {
     int idx[VD_SWEEP_MAX_AXES];
     vd_sweep_point_index(sw, id, idx);
     for (int a = 0; a < sw->n_axes; a++)
-        vals[a] = sw->axes[a].values[idx[sw->axes[a].dim]];
+        out->v[a] = vd_sweep_axis_value(&sw->axes[a], idx[sw->axes[a].dim], out->buf[a]);
 }
 
 int vd_sweep_parse_shard(const char *text, int *index, int *count)

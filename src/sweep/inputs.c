@@ -69,7 +69,8 @@ static void remap(const vd_sweep *sw, const vd_error *e, int last, int n_probes,
                 add_errf(out, sw->path, ax->line, ax->col, "%s: %s", ax->path, e->msg);
                 return;
             }
-            const char *v = last ? ax->values[ax->n - 1] : ax->values[0];
+            char vb[VD_SWEEP_VALUE_MAX];
+            const char *v = vd_sweep_axis_value(ax, last ? ax->n - 1 : 0, vb);
             const char *which = n_probes == 1 ? "the value"
                                 : last        ? "the last value"
                                               : "the first value";
@@ -117,8 +118,9 @@ vd_status vd_sweep_check_inputs(const vd_sweep *sw, const vd_override *extra, in
     vd_scenario *sc = calloc(1, sizeof *sc); /* zeroed: vd_scenario_free is safe */
     vd_vehicle_params *veh = malloc(sizeof *veh);
     vd_errlist *le = malloc(sizeof *le);
+    vd_sweep_vals *pv = malloc(sizeof *pv);
     vd_status st = VD_OK;
-    if (!ov || !sc || !veh || !le) {
+    if (!ov || !sc || !veh || !le || !pv) {
         add_errf(errs, sw->path, 0, 0, "out of memory");
         st = VD_ERR_INTERNAL;
         goto done;
@@ -128,11 +130,10 @@ vd_status vd_sweep_check_inputs(const vd_sweep *sw, const vd_override *extra, in
     int n_probes = sw->n_points > 1 ? 2 : 1;
     for (int probe = 0; probe < n_probes; probe++) {
         long long id = probe ? sw->n_points - 1 : 0;
-        const char *vals[VD_SWEEP_MAX_AXES];
-        vd_sweep_point_values(sw, id, vals);
+        vd_sweep_point_values(sw, id, pv);
         for (int a = 0; a < sw->n_axes; a++) {
             ov[n_extra + a].path = sw->axes[a].path;
-            ov[n_extra + a].value = vals[a];
+            ov[n_extra + a].value = pv->v[a];
         }
         vd_status ls = vd_config_load(sw->scenario, ov, n, sc, veh, le);
         vd_scenario_free(sc); /* its tables (after a failed load too) */
@@ -152,5 +153,6 @@ done:
     free(sc);
     free(veh);
     free(le);
+    free(pv);
     return st;
 }

@@ -19,6 +19,22 @@
 
 #define IDENT_FORMAT "vdtest-sweep-1"
 
+/* A range axis by its generator (vd_sweep_range), not its values: the
+ * manifest of a 10^6-point axis is as small as a 2-point one's. */
+static void emit_range(vd_json *j, const vd_sweep_range *r)
+{
+    vd_json_begin_object(j, "range");
+    vd_json_int(j, "count", r->count);
+    vd_json_number(j, "from", r->from);
+    vd_json_number(j, "inc", r->inc);
+    vd_json_number(j, "to", r->to);
+    vd_json_int(j, "counted", r->counted);
+    vd_json_int(j, "decimals", r->decimals);
+    vd_json_string(j, "unit", r->unit);
+    vd_json_int(j, "space", r->space);
+    vd_json_end_object(j);
+}
+
 static void emit_identity(vd_json *j, const char *key, const vd_sweep_ident *id)
 {
     const vd_sweep *sw = id->sw;
@@ -41,10 +57,14 @@ static void emit_identity(vd_json *j, const char *key, const vd_sweep_ident *id)
         vd_json_begin_object(j, NULL);
         vd_json_string(j, "path", ax->path);
         vd_json_int(j, "dim", ax->dim);
-        vd_json_begin_array(j, "values");
-        for (int k = 0; k < ax->n; k++)
-            vd_json_string(j, NULL, ax->values[k]);
-        vd_json_end_array(j);
+        if (ax->range.on) {
+            emit_range(j, &ax->range);
+        } else {
+            vd_json_begin_array(j, "values");
+            for (int k = 0; k < ax->n; k++)
+                vd_json_string(j, NULL, ax->values[k]);
+            vd_json_end_array(j);
+        }
         vd_json_end_object(j);
     }
     vd_json_end_array(j);
@@ -137,6 +157,7 @@ void vd_sweep_manifest_free(vd_sweep_manifest *m)
     free(m->axis_n);
     free(m->axis_values);
     free(m->axis_dim);
+    free(m->axis_range);
     for (int i = 0; i < m->n_sets; i++)
         free(m->sets[i]);
     free(m->sets);
@@ -208,26 +229,63 @@ static const char *read_scalars(const vd_jvalue *root, vd_sweep_manifest *m)
     return NULL;
 }
 
+static int get_num(const vd_jvalue *o, const char *key, double *out)
+{
+    const vd_jvalue *v = vd_jget(o, key);
+    if (!v || v->kind != VD_JNUMBER)
+        return -1;
+    *out = v->number;
+    return 0;
+}
+
+/* A range axis's generator (identity.axes[a].range); its count, or -1. */
+static long long read_range(const vd_jvalue *rg, vd_sweep_range *r)
+{
+    long long count, counted, decimals, space;
+    if (get_int(rg, "count", &count) != 0 || count < 1 || count > VD_SWEEP_MAX_POINTS ||
+        get_num(rg, "from", &r->from) != 0 || get_num(rg, "inc", &r->inc) != 0 ||
+        get_num(rg, "to", &r->to) != 0 || get_int(rg, "counted", &counted) != 0 ||
+        get_int(rg, "decimals", &decimals) != 0 || decimals < -1 || decimals > 17 ||
+        get_int(rg, "space", &space) != 0 || get_str(rg, "unit", r->unit, sizeof r->unit) != 0)
+        return -1;
+    r->count = count;
+    r->counted = counted != 0;
+    r->decimals = (int)decimals;
+    r->space = space != 0;
+    r->on = 1;
+    return count;
+}
+
 /* Axis a (ax) into m: its path, dimension (a new one, or the previous
- * axis's in a zip group) and values. */
+ * axis's in a zip group) and values (a list, or a range's generator). */
 static const char *read_one_axis(const vd_jvalue *ax, int a, vd_sweep_manifest *m, int *dims,
                                  long long *product)
 {
     const vd_jvalue *p = vd_jget(ax, "path"), *vals = vd_jget(ax, "values");
-    long long dim;
-    if (!p || p->kind != VD_JSTRING || !vals || vals->kind != VD_JARRAY || vals->n < 1 ||
-        get_int(ax, "dim", &dim) != 0 || dim < 0 || dim > *dims)
+    const vd_jvalue *rg = vd_jget(ax, "range");
+    long long dim, n = -1;
+    if (vals && vals->kind == VD_JARRAY && vals->n >= 1)
+        n = vals->n;
+    else if (!vals && rg && rg->kind == VD_JOBJECT)
+        n = read_range(rg, &m->axis_range[a]);
+    if (!p || p->kind != VD_JSTRING || n < 1 || get_int(ax, "dim", &dim) != 0 || dim < 0 ||
+        dim > *dims)
         return "identity.axes";
     if (dim == *dims) { /* a new dimension */
         (*dims)++;
-        *product *= vals->n;
-    } else if (m->axis_n[a - 1] != vals->n || m->axis_dim[a - 1] != dim) {
+        *product *= n;
+        if (*product > VD_SWEEP_MAX_POINTS)
+            return "identity.axes (more points than a sweep holds)";
+    } else if (m->axis_n[a - 1] != n || m->axis_dim[a - 1] != dim) {
         return "identity.axes (zip group)";
     }
     m->axis_dim[a] = (int)dim;
-    m->axis_n[a] = vals->n;
-    if (!(m->axis_paths[a] = vd_strdup(p->string)) ||
-        !(m->axis_values[a] = calloc((size_t)vals->n, sizeof(char *))))
+    m->axis_n[a] = (int)n;
+    if (!(m->axis_paths[a] = vd_strdup(p->string)))
+        return "out of memory";
+    if (!vals)
+        return NULL;
+    if (!(m->axis_values[a] = calloc((size_t)vals->n, sizeof(char *))))
         return "out of memory";
     for (int i = 0; i < vals->n; i++) {
         if (vals->items[i].kind != VD_JSTRING)
@@ -249,7 +307,8 @@ static const char *read_axes(const vd_jvalue *id, vd_sweep_manifest *m)
     m->axis_n = calloc((size_t)axes->n, sizeof *m->axis_n);
     m->axis_values = calloc((size_t)axes->n, sizeof *m->axis_values);
     m->axis_dim = calloc((size_t)axes->n, sizeof *m->axis_dim);
-    if (!m->axis_paths || !m->axis_n || !m->axis_values || !m->axis_dim)
+    m->axis_range = calloc((size_t)axes->n, sizeof *m->axis_range);
+    if (!m->axis_paths || !m->axis_n || !m->axis_values || !m->axis_dim || !m->axis_range)
         return "out of memory";
     long long product = 1;
     int dims = 0;
@@ -315,7 +374,7 @@ vd_status vd_sweep_read_manifest(const char *dir, vd_sweep_manifest *m, vd_error
     return VD_OK;
 }
 
-const char *vd_sweep_manifest_value(const vd_sweep_manifest *m, int a, long long id)
+const char *vd_sweep_manifest_value(const vd_sweep_manifest *m, int a, long long id, char *buf)
 {
     /* row-major: the stride of a dimension is the product of the later ones */
     long long stride = 1;
@@ -329,7 +388,12 @@ const char *vd_sweep_manifest_value(const vd_sweep_manifest *m, int a, long long
             seen_dim = m->axis_dim[k];
         }
     }
-    return m->axis_values[a][(id / stride) % m->axis_n[a]];
+    long long i = (id / stride) % m->axis_n[a];
+    if (!m->axis_range[a].on)
+        return m->axis_values[a][i];
+    if (vd_sweep_range_text(&m->axis_range[a], i, buf, VD_SWEEP_VALUE_MAX) < 0)
+        buf[0] = '\0';
+    return buf;
 }
 
 vd_status vd_sweep_from_manifest(const vd_sweep_manifest *m, vd_sweep *sw)
@@ -344,8 +408,17 @@ vd_status vd_sweep_from_manifest(const vd_sweep_manifest *m, vd_sweep *sw)
         vd_sweep_axis *ax = &sw->axes[a];
         sw->n_axes = a + 1;
         ax->dim = m->axis_dim[a];
-        if (!(ax->path = vd_strdup(m->axis_paths[a])) ||
-            !(ax->values = calloc((size_t)m->axis_n[a], sizeof *ax->values))) {
+        sw->dim_len[ax->dim] = m->axis_n[a];
+        if (!(ax->path = vd_strdup(m->axis_paths[a]))) {
+            ok = 0;
+            break;
+        }
+        if (m->axis_range[a].on) {
+            ax->range = m->axis_range[a];
+            ax->n = m->axis_n[a];
+            continue;
+        }
+        if (!(ax->values = calloc((size_t)m->axis_n[a], sizeof *ax->values))) {
             ok = 0;
             break;
         }
@@ -356,7 +429,6 @@ vd_status vd_sweep_from_manifest(const vd_sweep_manifest *m, vd_sweep *sw)
             }
             ax->n = k + 1;
         }
-        sw->dim_len[ax->dim] = m->axis_n[a];
     }
     sw->n_dims = m->n_dims;
     sw->n_points = m->n_points;

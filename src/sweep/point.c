@@ -55,8 +55,9 @@ vd_status vd_sweep_runner_init(vd_sweep_runner *r)
     r->ov_buf = calloc((size_t)r->sw->n_axes + 1, sizeof *r->ov_buf);
     r->cache = vd_config_cache_new();
     r->axis_paths = calloc((size_t)r->sw->n_axes + 1, sizeof *r->axis_paths);
+    r->vals = malloc(sizeof *r->vals);
     if (!r->sc || !r->veh || !r->res || !r->errs || !r->ov || !r->ov_text || !r->ov_buf ||
-        !r->cache || !r->axis_paths) {
+        !r->cache || !r->axis_paths || !r->vals) {
         vd_sweep_runner_free(r);
         return VD_ERR_INTERNAL;
     }
@@ -85,6 +86,8 @@ void vd_sweep_runner_free(vd_sweep_runner *r)
     free(r->ov_buf);
     vd_config_cache_free(r->cache);
     free(r->axis_paths);
+    free(r->vals);
+    r->vals = NULL;
     r->cache = NULL;
     r->axis_paths = NULL;
     r->sc = NULL;
@@ -377,8 +380,8 @@ static vd_status run_loaded(vd_sweep_runner *r, ppaths *pp, pinfo *p, int *verdi
 vd_status vd_sweep_run_point(vd_sweep_runner *r, long long id, int *verdict, vd_error *err)
 {
     const vd_sweep *sw = r->sw;
-    const char *vals[VD_SWEEP_MAX_AXES];
-    vd_sweep_point_values(sw, id, vals);
+    vd_sweep_point_values(sw, id, r->vals);
+    const char *const *vals = r->vals->v;
     vd_status st = set_point_values(r, vals, err);
     if (st != VD_OK)
         return st;
@@ -500,7 +503,8 @@ static vd_status check_point(const vd_sweep_manifest *m, vd_sweep_table *t,
         return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "values missing or incomplete");
     for (int a = 0; a < m->n_axes; a++) {
         const vd_jvalue *x = vd_jget(vals, m->axis_paths[a]);
-        const char *want = vd_sweep_manifest_value(m, a, id);
+        char wb[VD_SWEEP_VALUE_MAX];
+        const char *want = vd_sweep_manifest_value(m, a, id, wb);
         if (!x || x->kind != VD_JSTRING || strcmp(x->string, want) != 0)
             return vd_error_set(err, VD_ERR_INPUT, path, 0, 0,
                                 "values.%s is not '%s' as the manifest says", m->axis_paths[a],
@@ -634,9 +638,15 @@ void vd_sweep_table_init(vd_sweep_table *t, const vd_sweep_manifest *m, long lon
     t->m = m;
     t->first = first;
     t->end = end;
-    for (int a = 0; a < m->n_axes && a < VD_SWEEP_MAX_AXES; a++)
+    char vb[VD_SWEEP_VALUE_MAX];
+    for (int a = 0; a < m->n_axes && a < VD_SWEEP_MAX_AXES; a++) {
+        if (m->axis_range[a].on) { /* a range's values share one unit */
+            t->si_col[a] = has_unit(vd_sweep_manifest_value(m, a, 0, vb));
+            continue;
+        }
         for (int i = 0; i < m->axis_n[a] && !t->si_col[a]; i++)
             t->si_col[a] = has_unit(m->axis_values[a][i]);
+    }
 }
 
 void vd_sweep_table_count(vd_sweep_table *t, const vd_sweep_point *pt)
@@ -740,8 +750,9 @@ char *vd_sweep_table_csv_row(const vd_sweep_table *t, const vd_sweep_point *p, s
     int k = snprintf(id, sizeof id, "%lld", p->id);
     vd_buf_put(&b, id, (size_t)k);
     for (int a = 0; a < m->n_axes; a++) {
+        char vb[VD_SWEEP_VALUE_MAX];
         vd_buf_put(&b, ",", 1);
-        tfield(&b, vd_sweep_manifest_value(m, a, p->id));
+        tfield(&b, vd_sweep_manifest_value(m, a, p->id, vb));
         if (t->si_col[a]) {
             vd_buf_put(&b, ",", 1);
             tnumber(&b, p->si[a]);
