@@ -193,11 +193,67 @@ static vd_status read_table(vd_sweep_table *t, const char *const *dirs, const in
     return VD_OK;
 }
 
-/* The second pass: DIR/results.csv streamed row by row as the points are
- * read again, to DIR/results.csv.tmp.PID, then fsync and rename (a table
- * under the final name is always whole). */
+/* A sweep's table in one pass (merge's takes two): each point read once,
+ * checked, counted and its row written to rows (a scratch file) with the
+ * KPI names seen so far; the header, which needs them all (and the SI
+ * units), comes after. *again when a name appeared after the first row
+ * (the rows so far lack its column, as when the first points did not
+ * load): the table then takes the two passes. */
+static vd_status rows_one_pass(vd_sweep_table *t, const char *dir, int need_trace, FILE *rows,
+                               long long *bad_id, int *again, vd_error *err)
+{
+    *again = 0;
+    for (long long id = t->first; id < t->end; id++) {
+        char path[PATH_MAX];
+        vd_sweep_point pt;
+        int names = t->n_names;
+        vd_status st = point_file(path, sizeof path, &dir, NULL, t->first, id, err);
+        if (st == VD_OK)
+            st = vd_sweep_read_point(t, path, id, need_trace, &pt, err);
+        if (st != VD_OK) {
+            *bad_id = id;
+            return st;
+        }
+        vd_sweep_table_count(t, &pt);
+        size_t len = 0;
+        char *text = NULL;
+        if (t->n_names != names && id > t->first)
+            *again = 1;
+        else
+            text = vd_sweep_table_csv_row(t, &pt, &len);
+        vd_sweep_point_free(&pt);
+        if (*again)
+            return VD_OK;
+        if (!text)
+            return vd_error_set(err, VD_ERR_INTERNAL, dir, 0, 0, "out of memory");
+        size_t wr = fwrite(text, 1, len, rows);
+        free(text);
+        if (wr != len)
+            return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "results.csv: write failed: %s",
+                                strerror(errno));
+    }
+    return VD_OK;
+}
+
+/* rows (rows_one_pass') after the header in f. */
+static int copy_rows(FILE *rows, FILE *f)
+{
+    char buf[65536];
+    size_t n;
+    if (fflush(rows) != 0 || fseek(rows, 0, SEEK_SET) != 0)
+        return -1;
+    while ((n = fread(buf, 1, sizeof buf, rows)) > 0)
+        if (fwrite(buf, 1, n, f) != n)
+            return -1;
+    return ferror(rows) ? -1 : 0;
+}
+
+/* DIR/results.csv, to DIR/results.csv.tmp.PID, then fsync and rename (a
+ * table under the final name is always whole): the header, then the rows
+ * one pass made (rows), or (rows NULL) the second pass, streamed row by row
+ * as the points are read again. */
 static vd_status write_table(vd_sweep_table *t, const char *const *dirs, const int *dir_of,
-                             long long first, const char *dir, vd_error *err)
+                             long long first, const char *dir, FILE *rows, vd_error *err)
 {
     char path[PATH_MAX], tmp[PATH_MAX + 32];
     int k = snprintf(path, sizeof path, "%s/results.csv", dir);
@@ -215,7 +271,9 @@ static vd_status write_table(vd_sweep_table *t, const char *const *dirs, const i
         st = text ? vd_error_set(err, VD_ERR_IO, path, 0, 0, "write failed: %s", strerror(errno))
                   : vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
     free(text);
-    for (long long id = t->first; st == VD_OK && id < t->end; id++) {
+    if (st == VD_OK && rows && copy_rows(rows, f) != 0)
+        st = vd_error_set(err, VD_ERR_IO, path, 0, 0, "write failed: %s", strerror(errno));
+    for (long long id = t->first; st == VD_OK && !rows && id < t->end; id++) {
         char pp[PATH_MAX];
         vd_sweep_point pt;
         st = point_file(pp, sizeof pp, dirs, dir_of, first, id, err);
@@ -432,6 +490,57 @@ static int run_points(sweep_ctx *c, vd_sweep_stats *stats, int *jobs)
     return 0;
 }
 
+/* A scratch file for the rows in DIR (not /tmp: a tmpfs is memory),
+ * unlinked at once: nothing stays after a crash. NULL: none. */
+static FILE *scratch_rows(const char *dir)
+{
+    char p[PATH_MAX + 64];
+    snprintf(p, sizeof p, "%s/results.csv.tmp.%ld.rows", dir, (long)getpid());
+    int fd = open(p, O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    if (fd < 0)
+        return NULL;
+    unlink(p);
+    FILE *f = fdopen(fd, "w+");
+    if (!f)
+        close(fd);
+    return f;
+}
+
+/* results.csv from the point files: one pass when the KPI names are known
+ * from the first row on, else two; 0 or the exit code (reported). */
+static int make_table(sweep_ctx *c, vd_error *err)
+{
+    const char *dirs[1] = {c->dir};
+    long long bad_id = -1;
+    int again = 1;
+    vd_sweep_table_init(&c->t, &c->m, c->shard.first, c->shard.end);
+    FILE *rows = scratch_rows(c->dir);
+    vd_status st = VD_OK;
+    if (rows)
+        st = rows_one_pass(&c->t, c->dir, c->a.traces, rows, &bad_id, &again, err);
+    if (st == VD_OK && again) {
+        vd_sweep_table_free(&c->t);
+        vd_sweep_table_init(&c->t, &c->m, c->shard.first, c->shard.end);
+        st = read_table(&c->t, dirs, NULL, c->shard.first, c->a.traces, &bad_id, err);
+    }
+    if (st != VD_OK) {
+        if (rows)
+            fclose(rows);
+        vd_print_error(err);
+        fprintf(stderr, "%s: point %lld has no valid result; no results.csv\n", c->sw.name,
+                bad_id);
+        return VD_EXIT_INTERNAL;
+    }
+    st = write_table(&c->t, dirs, NULL, c->shard.first, c->dir, again ? NULL : rows, err);
+    if (rows)
+        fclose(rows);
+    if (st != VD_OK) {
+        vd_print_error(err);
+        return VD_EXIT_INTERNAL;
+    }
+    return 0;
+}
+
 /* After the run: interrupted, points without a result, or the table and
  * the closing line. */
 static int finish_sweep(sweep_ctx *c, const vd_sweep_stats *stats, int jobs)
@@ -465,19 +574,9 @@ static int finish_sweep(sweep_ctx *c, const vd_sweep_stats *stats, int jobs)
         fprintf(stderr, "%s: the point files could not be synced; no results.csv\n", c->sw.name);
         return VD_EXIT_INTERNAL;
     }
-    vd_sweep_table_init(&c->t, &c->m, c->shard.first, c->shard.end);
-    const char *dirs[1] = {c->dir};
-    long long bad_id = -1;
-    if (read_table(&c->t, dirs, NULL, c->shard.first, c->a.traces, &bad_id, &err) != VD_OK) {
-        vd_print_error(&err);
-        fprintf(stderr, "%s: point %lld has no valid result; no results.csv\n", c->sw.name,
-                bad_id);
-        return VD_EXIT_INTERNAL;
-    }
-    if (write_table(&c->t, dirs, NULL, c->shard.first, c->dir, &err) != VD_OK) {
-        vd_print_error(&err);
-        return VD_EXIT_INTERNAL;
-    }
+    int rc = make_table(c, &err);
+    if (rc != 0)
+        return rc;
     char now[96] = "";
     if (stats->skipped > 0)
         snprintf(now, sizeof now, "; %lld run now, %lld already done", stats->ran,
@@ -786,7 +885,7 @@ static int write_merged(merge_ctx *c)
     }
     vd_sweep_shard whole = {1, 1, 0, c->N};
     if (vd_sweep_write_manifest(c->out, &id, &whole, c->dirs, c->n, &err) != VD_OK ||
-        write_table(&c->t, c->dirs, c->dir_of, 0, c->out, &err) != VD_OK) {
+        write_table(&c->t, c->dirs, c->dir_of, 0, c->out, NULL, &err) != VD_OK) {
         vd_print_error(&err);
         return VD_EXIT_INTERNAL;
     }

@@ -154,3 +154,30 @@ EOF
             <(json "j2/points/${f##*/}" 'sorted((k, str(v)) for k, v in j["kpis"].items())')
     done
 }
+
+@test "a first point without KPIs (diverged at t=0): the table still has every KPI column, that row empty" {
+    cat >dv.yaml <<EOF2
+name: dv
+scenario: $SRC/scenarios/step-steer-80.yaml
+grid:
+  vehicle.tires.front.dz: [1e6, 250, 1e6, 500]
+EOF2
+    run --separate-stderr "$VDTEST" sweep dv.yaml -o dv -j 2 --set simulation.dt=2ms --set simulation.duration=1s
+    [ "$status" -eq 0 ]
+    # the table is written in one pass when the first row knows every KPI
+    # name; here the names come with the second point, so it takes two
+    [ "$(json dv/points/000000.json 'len(j["kpis"])')" = 0 ]
+    "$VDTEST" run "$SRC/scenarios/step-steer-80.yaml" -o one --set vehicle.tires.front.dz=250 \
+        --set simulation.dt=2ms --set simulation.duration=1s 2>/dev/null || true
+    kpis=$(json one/summary.json '",".join(j["kpis"].keys())')
+    [ "$(head -1 dv/results.csv)" = "point,vehicle.tires.front.dz,verdict,reason,$kpis" ]
+    python3 - dv/results.csv one/summary.json <<'EOF2'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+ref = json.load(open(sys.argv[2]))["kpis"]
+assert [r["verdict"] == "error" for r in rows] == [True, False, True, False], rows
+for k in ref:
+    assert rows[0][k] == "" and rows[2][k] == "", (k, rows[0][k])
+    assert (rows[1][k] == "" and ref[k] is None) or float(rows[1][k]) == ref[k], (k, rows[1][k], ref[k])
+EOF2
+}
