@@ -259,6 +259,13 @@ bench: $(BUILD)/vdtest
 	    scenarios/iso3888-1-dlc-80.yaml scenarios/braking-100-0-abs.yaml
 	sh tests/bench/memory.sh $(BUILD)/vdtest
 
+# sweep throughput: the per-point overhead, the 1000-point CG-height slalom
+# side by side with BASE (another vdtest binary), the master's RSS against
+# the grid size (tests/bench/sweep.sh; docs/performance.md, "Sweeps")
+.PHONY: bench-sweep
+bench-sweep: $(BUILD)/vdtest
+	sh tests/bench/sweep.sh $(BUILD)/vdtest $(BASE)
+
 # the 60 s real-time validation run (tests/bench/realtime.sh; docs/udp.md)
 .PHONY: bench-realtime
 bench-realtime: $(BUILD)/vdtest

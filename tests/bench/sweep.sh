@@ -17,7 +17,8 @@
 #             and BASE alternated PAIRS times, medians and the median of the
 #             per-pair ratios; their results.csv compared (cmp).
 #   rss       the master's peak RSS (the sweep's closing line, ru_maxrss) at
-#             10^3 and 10^5 points of a 1 ms run (one step), -j 2.
+#             10^3, 10^4 and 10^5 points of a 1 ms run (one step), -j 2
+#             (BASE up to 10^4 unless BENCH_BASE_1E5 is set).
 #
 # BASE (default: none) is another vdtest binary (e.g. the build the issue
 # compares against); without it only VDTEST is measured. BENCH_ONLY=overhead,
@@ -146,11 +147,13 @@ EOF
 
 if [ "$ONLY" = all ] || [ "$ONLY" = rss ]; then
     echo "rss: the master's peak RSS (ru_maxrss), -j 2, points of 1 ms (one step)"
-    for n in 1000 100000; do
+    for n in 1000 10000 100000; do
         for t in new base; do
             bin="$VDTEST"
             [ "$t" = new ] || bin="$BASE"
             [ -n "$bin" ] || continue
+            # BASE at 10^5: its fsync per point makes that run take many minutes
+            [ "$t" = new ] || [ "$n" -le 10000 ] || [ -n "${BENCH_BASE_1E5:-}" ] || continue
             set -- $(rss "$bin" "$n")
             printf '  %-4s %6d points: master %s MiB, largest worker %s MiB\n' "$t" "$n" "$1" "$2"
         done
