@@ -13,6 +13,15 @@
 #include "vdtest/sweep.h"
 
 /* Parse YAML text as the sweep file "/tmp/x/sweep.yaml". */
+/* Value i of axis a (a range's printed: a few live at once in a CHECK). */
+static const char *val(const vd_sweep_axis *a, int i)
+{
+    static char buf[8][VD_SWEEP_VALUE_MAX];
+    static int k;
+    k = (k + 1) % 8;
+    return vd_sweep_axis_value(a, i, buf[k]);
+}
+
 static vd_status parse(const char *text, vd_sweep *sw, vd_errlist *errs)
 {
     return vd_sweep_parse(text, strlen(text), "/tmp/x/sweep.yaml", sw, errs);
@@ -75,11 +84,11 @@ TEST(sweep_range_step_values_without_float_noise)
     for (int i = 0; i < sw.axes[0].n && i < 41; i++) {
         char want[32];
         hundredths(want, sizeof want, 55 + i);
-        CHECK_MSG(strcmp(sw.axes[0].values[i], want) == 0, "value %d: '%s', expected '%s'", i,
-                  sw.axes[0].values[i], want);
+        CHECK_MSG(strcmp(val(&sw.axes[0], i), want) == 0, "value %d: '%s', expected '%s'", i,
+                  val(&sw.axes[0], i), want);
     }
-    CHECK(strcmp(sw.axes[0].values[40], "0.95") == 0);
-    CHECK(strcmp(sw.axes[0].values[5], "0.6") == 0);
+    CHECK(strcmp(val(&sw.axes[0], 40), "0.95") == 0);
+    CHECK(strcmp(val(&sw.axes[0], 5), "0.6") == 0);
     /* the scenario resolves against the sweep file's directory */
     CHECK(strcmp(sw.scenario, "/tmp/iso-slalom-55.yaml") == 0);
     CHECK(strcmp(sw.name, "cg") == 0);
@@ -94,8 +103,8 @@ TEST(sweep_range_step_values_without_float_noise)
            "  vehicle.cg_height: {from: 0.55, to: 0.95, step: 0.001}\n";
     CHECK(parse(text, &sw, e) == VD_OK);
     CHECK(sw.n_points == 401);
-    CHECK(strcmp(sw.axes[0].values[400], "0.95") == 0);
-    CHECK(strcmp(sw.axes[0].values[123], "0.673") == 0);
+    CHECK(strcmp(val(&sw.axes[0], 400), "0.95") == 0);
+    CHECK(strcmp(val(&sw.axes[0], 123), "0.673") == 0);
     vd_sweep_free(&sw);
 
     /* an exponent counts as decimals; a step that does not reach to stops before it */
@@ -104,13 +113,13 @@ TEST(sweep_range_step_values_without_float_noise)
            "  c.d: {from: 0, to: 1, step: 0.3}\n"
            "  e.f: {from: 1, to: 0, step: -0.25}\n";
     CHECK(parse(text, &sw, e) == VD_OK);
-    CHECK(sw.axes[0].n == 3 && strcmp(sw.axes[0].values[0], "0.001") == 0 &&
-          strcmp(sw.axes[0].values[2], "0.003") == 0);
-    CHECK(sw.axes[1].n == 4 && strcmp(sw.axes[1].values[3], "0.9") == 0);
+    CHECK(sw.axes[0].n == 3 && strcmp(val(&sw.axes[0], 0), "0.001") == 0 &&
+          strcmp(val(&sw.axes[0], 2), "0.003") == 0);
+    CHECK(sw.axes[1].n == 4 && strcmp(val(&sw.axes[1], 3), "0.9") == 0);
     const char *desc[] = {"1", "0.75", "0.5", "0.25", "0"};
     CHECK(sw.axes[2].n == 5);
     for (int i = 0; i < 5 && i < sw.axes[2].n; i++)
-        CHECK(strcmp(sw.axes[2].values[i], desc[i]) == 0);
+        CHECK(strcmp(val(&sw.axes[2], i), desc[i]) == 0);
     CHECK(sw.n_points == 3 * 4 * 5);
     vd_sweep_free(&sw);
     free(e);
@@ -130,22 +139,22 @@ TEST(sweep_range_units_and_count)
     for (int i = 0; i < 7 && i < sw.axes[0].n; i++) {
         char want[32];
         snprintf(want, sizeof want, "%d km/h", 40 + 5 * i);
-        CHECK_MSG(strcmp(sw.axes[0].values[i], want) == 0, "'%s' != '%s'", sw.axes[0].values[i],
+        CHECK_MSG(strcmp(val(&sw.axes[0], i), want) == 0, "'%s' != '%s'", val(&sw.axes[0], i),
                   want);
     }
     const char *roll[] = {"400", "500", "600", "700", "800"};
     CHECK(sw.axes[1].n == 5);
     for (int i = 0; i < 5 && i < sw.axes[1].n; i++)
-        CHECK(strcmp(sw.axes[1].values[i], roll[i]) == 0);
+        CHECK(strcmp(val(&sw.axes[1], i), roll[i]) == 0);
     /* thirds have no short decimal form: rounded where the spacing is
      * represented to 3e-14 (14 decimals), the ends exact */
     CHECK(sw.axes[2].n == 4);
-    CHECK(strcmp(sw.axes[2].values[0], "0") == 0);
-    CHECK(strcmp(sw.axes[2].values[1], "0.33333333333333") == 0);
-    CHECK(strcmp(sw.axes[2].values[2], "0.66666666666667") == 0);
-    CHECK(strcmp(sw.axes[2].values[3], "1") == 0);
+    CHECK(strcmp(val(&sw.axes[2], 0), "0") == 0);
+    CHECK(strcmp(val(&sw.axes[2], 1), "0.33333333333333") == 0);
+    CHECK(strcmp(val(&sw.axes[2], 2), "0.66666666666667") == 0);
+    CHECK(strcmp(val(&sw.axes[2], 3), "1") == 0);
     /* no blank between number and unit stays so */
-    CHECK(sw.axes[3].n == 1 && strcmp(sw.axes[3].values[0], "1500kg") == 0);
+    CHECK(sw.axes[3].n == 1 && strcmp(val(&sw.axes[3], 0), "1500kg") == 0);
     CHECK(sw.n_points == 7 * 5 * 4);
     vd_sweep_free(&sw);
     free(e);
@@ -163,11 +172,11 @@ TEST(sweep_lists_as_written)
                        "    - 1e-1\n"
                        "    - '[1, 2]'\n";
     CHECK(parse(text, &sw, e) == VD_OK);
-    CHECK(sw.axes[0].n == 3 && strcmp(sw.axes[0].values[2], "55 km/h") == 0);
+    CHECK(sw.axes[0].n == 3 && strcmp(val(&sw.axes[0], 2), "55 km/h") == 0);
     const char *mu[] = {"dry", "0.7", "1e-1", "[1, 2]"};
     CHECK(sw.axes[1].n == 4);
     for (int i = 0; i < 4 && i < sw.axes[1].n; i++)
-        CHECK(strcmp(sw.axes[1].values[i], mu[i]) == 0);
+        CHECK(strcmp(val(&sw.axes[1], i), mu[i]) == 0);
     CHECK(sw.axes[1].first_line == 6 && sw.axes[1].first_col == 7);
     CHECK(sw.axes[1].last_line == 9 && sw.axes[1].last_col == 7);
     vd_sweep_free(&sw);
@@ -176,6 +185,8 @@ TEST(sweep_lists_as_written)
 
 TEST(sweep_row_major_ids_and_zip)
 {
+    static vd_sweep_vals pvs; /* 16 KiB */
+    vd_sweep_vals *pv = &pvs;
     vd_sweep sw;
     vd_errlist *e = calloc(1, sizeof *e);
     const char *text = "name: x\nscenario: s.yaml\n"
@@ -196,8 +207,8 @@ TEST(sweep_row_major_ids_and_zip)
         for (int ib = 0; ib < 3; ib++)
             for (int im = 0; im < 4; im++)
                 for (int iz = 0; iz < 2; iz++, id++) {
-                    const char *v[VD_SWEEP_MAX_AXES];
-                    vd_sweep_point_values(&sw, id, v);
+                    vd_sweep_point_values(&sw, id, pv);
+                    const char *const *v = pv->v;
                     char wa[16], wb[16], wm[16], wn[16], wz[16];
                     snprintf(wa, sizeof wa, "a%d", ia);
                     snprintf(wb, sizeof wb, "%d", ib);
@@ -220,9 +231,8 @@ TEST(sweep_row_major_ids_and_zip)
            "zip:\n  - {vehicle.mass: [1500, 1600], vehicle.inertia.yaw: [2400, 2600]}\n";
     CHECK(parse(text, &sw, e) == VD_OK);
     CHECK(sw.n_points == 2 && sw.n_dims == 1);
-    const char *v[VD_SWEEP_MAX_AXES];
-    vd_sweep_point_values(&sw, 1, v);
-    CHECK(strcmp(v[0], "1600") == 0 && strcmp(v[1], "2600") == 0);
+    vd_sweep_point_values(&sw, 1, pv);
+    CHECK(strcmp(pv->v[0], "1600") == 0 && strcmp(pv->v[1], "2600") == 0);
     vd_sweep_free(&sw);
     free(e);
 }
@@ -345,11 +355,12 @@ TEST(sweep_manifest_round_trip)
     CHECK(m.n_points == 12 && m.n_axes == 4 && m.n_dims == 3);
     CHECK(m.shard.index == 2 && m.shard.count == 3 && m.shard.first == 4 && m.shard.end == 8);
     CHECK(m.n_sets == 1 && strcmp(m.sets[0], "road.mu=0.9") == 0);
+    static vd_sweep_vals pv;
     for (long long p = 0; p < sw.n_points; p++) {
-        const char *v[VD_SWEEP_MAX_AXES];
-        vd_sweep_point_values(&sw, p, v);
+        char mb[VD_SWEEP_VALUE_MAX];
+        vd_sweep_point_values(&sw, p, &pv);
         for (int a = 0; a < sw.n_axes; a++)
-            CHECK(strcmp(vd_sweep_manifest_value(&m, a, p), v[a]) == 0);
+            CHECK(strcmp(vd_sweep_manifest_value(&m, a, p, mb), pv.v[a]) == 0);
     }
     /* rebuilt from the manifest, the identity hashes the same */
     vd_sweep sw2;
