@@ -224,13 +224,14 @@ static vd_status rows_one_pass(vd_sweep_table *t, const char *dir, int need_trac
         vd_sweep_point_free(&pt);
         if (*again)
             return VD_OK;
-        if (!text)
-            return vd_error_set(err, VD_ERR_INTERNAL, dir, 0, 0, "out of memory");
-        size_t wr = fwrite(text, 1, len, rows);
+        /* the scratch file is a shortcut: out of memory or room for it
+         * (a file size limit, a full disk), the two passes say what fails */
+        size_t wr = text ? fwrite(text, 1, len, rows) : 0;
         free(text);
-        if (wr != len)
-            return vd_error_set(err, VD_ERR_IO, dir, 0, 0, "results.csv: write failed: %s",
-                                strerror(errno));
+        if (!text || wr != len) {
+            *again = 1;
+            return VD_OK;
+        }
     }
     return VD_OK;
 }

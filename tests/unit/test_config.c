@@ -1796,3 +1796,64 @@ TEST(config_effective_parameters)
     vd_param_list_free(&pl);
     fx_free(f);
 }
+
+/* ---- the parsed-once cache (a sweep worker's) ------------------------------------ */
+/* A load through cache and a fresh one of the same inputs: the same status,
+ * errors (file, line, column, message) and effective parameters (path,
+ * value, source). */
+static void same_as_fresh(vd_config_cache *cache, const char *sp, const vd_override *ov, int n)
+{
+    fixture *f = fx_new(), *g = fx_new();
+    vd_param_list a = {0}, b = {0};
+    vd_status sa = vd_config_load_cached(cache, sp, ov, n, &f->sc, &f->veh, &a, &f->errs);
+    vd_status sb = vd_config_load_params(sp, ov, n, &g->sc, &g->veh, &b, &g->errs);
+    CHECK_MSG(sa == sb, "%s: cached %d, fresh %d", n ? ov[0].path : "-", (int)sa, (int)sb);
+    CHECK(f->errs.n == g->errs.n);
+    for (int i = 0; i < f->errs.n && i < g->errs.n; i++) {
+        const vd_error *x = &f->errs.e[i], *y = &g->errs.e[i];
+        CHECK_MSG(strcmp(x->file, y->file) == 0 && x->line == y->line && x->col == y->col &&
+                      strcmp(x->msg, y->msg) == 0,
+                  "%s:%d:%d: %s | %s:%d:%d: %s", x->file, x->line, x->col, x->msg, y->file,
+                  y->line, y->col, y->msg);
+    }
+    CHECK(a.n == b.n);
+    for (int i = 0; i < a.n && i < b.n; i++)
+        CHECK_MSG(strcmp(a.v[i].path, b.v[i].path) == 0 &&
+                      strcmp(a.v[i].value, b.v[i].value) == 0 &&
+                      strcmp(a.v[i].source, b.v[i].source) == 0,
+                  "%s=%s (%s) | %s=%s (%s)", a.v[i].path, a.v[i].value, a.v[i].source,
+                  b.v[i].path, b.v[i].value, b.v[i].source);
+    vd_param_list_free(&a);
+    vd_param_list_free(&b);
+    vd_scenario_free(&f->sc);
+    vd_scenario_free(&g->sc);
+    free(f);
+    free(g);
+}
+
+TEST(config_cache_loads_as_fresh)
+{
+    /* a variant vehicle (its base: file replayed from the cache), then
+     * overrides deep in the base's mappings, bad values, and no override
+     * at all last: the kept trees must not have changed */
+    write_text("base/car.yaml",
+               VEH_MIN "suspension:\n"
+                       "  front: {spring_rate: 25 kN/m, damper_bump: 2000 N*s/m}\n"
+                       "  rear: {spring_rate: 22 kN/m}\n");
+    write_text("car.yaml", "base: base/car.yaml\nname: variant\nmass: 1500 kg\n");
+    const char *sp = write_text("s.yaml", SCEN_MIN);
+    static const vd_override sets[][2] = {
+        {{"vehicle.suspension.front.spring_rate", "40 kN/m"},
+         {"maneuver.initial_speed", "80 km/h"}},
+        {{"vehicle.mass", "-3"}, {"maneuver.initial_speed", "90 km/h"}},
+        {{"vehicle.suspension.rear.spring_rate", "abc"}, {"maneuver.type", "step-steer"}},
+        {{"vehicle.suspension.front.damper_bump", "3000 N*s/m"}, {"vehicle.name", "other"}},
+    };
+    vd_config_cache *cache = vd_config_cache_new();
+    CHECK(cache != NULL);
+    same_as_fresh(cache, sp, NULL, 0);
+    for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++)
+        same_as_fresh(cache, sp, sets[i], 2);
+    same_as_fresh(cache, sp, NULL, 0);
+    vd_config_cache_free(cache);
+}
