@@ -283,6 +283,13 @@ accuracy: $(BUILD)/vdtest
 	python3 tests/bench/accuracy.py --vdtest $(BUILD)/vdtest --jobs 2 \
 	    --work $(BUILD)/accuracy --out docs/performance.md $(ACCURACY_ARGS)
 
+# sweep throughput: the per-point overhead, the 1000-point CG-height slalom
+# side by side with BASE (another vdtest binary), the master's RSS against
+# the grid size (tests/bench/sweep.sh; docs/performance.md, "Sweeps")
+.PHONY: bench-sweep
+bench-sweep: $(BUILD)/vdtest
+	sh tests/bench/sweep.sh $(BUILD)/vdtest $(BASE)
+
 # the 60 s real-time validation run (tests/bench/realtime.sh; docs/udp.md)
 .PHONY: bench-realtime
 bench-realtime: $(BUILD)/vdtest

@@ -53,7 +53,11 @@ vd_status vd_sweep_runner_init(vd_sweep_runner *r)
     r->ov = calloc((size_t)n + 1, sizeof *r->ov);
     r->ov_text = calloc((size_t)n + 1, sizeof *r->ov_text);
     r->ov_buf = calloc((size_t)r->sw->n_axes + 1, sizeof *r->ov_buf);
-    if (!r->sc || !r->veh || !r->res || !r->errs || !r->ov || !r->ov_text || !r->ov_buf) {
+    r->cache = vd_config_cache_new();
+    r->axis_paths = calloc((size_t)r->sw->n_axes + 1, sizeof *r->axis_paths);
+    r->vals = malloc(sizeof *r->vals);
+    if (!r->sc || !r->veh || !r->res || !r->errs || !r->ov || !r->ov_text || !r->ov_buf ||
+        !r->cache || !r->axis_paths || !r->vals) {
         vd_sweep_runner_free(r);
         return VD_ERR_INTERNAL;
     }
@@ -61,6 +65,8 @@ vd_status vd_sweep_runner_init(vd_sweep_runner *r)
         r->ov[i] = r->sets[i];
         r->ov_text[i] = r->set_texts[i];
     }
+    for (int a = 0; a < r->sw->n_axes; a++)
+        r->axis_paths[a] = r->sw->axes[a].path;
     return VD_OK;
 }
 
@@ -78,6 +84,12 @@ void vd_sweep_runner_free(vd_sweep_runner *r)
     free(r->ov);
     free(r->ov_text);
     free(r->ov_buf);
+    vd_config_cache_free(r->cache);
+    free(r->axis_paths);
+    free(r->vals);
+    r->vals = NULL;
+    r->cache = NULL;
+    r->axis_paths = NULL;
     r->sc = NULL;
     r->veh = NULL;
     r->res = NULL;
@@ -188,14 +200,23 @@ static vd_status write_json_now(const char *path, const vd_sweep_runner *r, cons
     write_values_si(&j, sw, p->params);
     vd_summary_keys(&j, &s);
     vd_json_end_object(&j);
-    return vd_json_write_file(&j, path, err);
+    vd_status st;
+    if (j.out.failed)
+        st = vd_error_set(err, VD_ERR_INTERNAL, path, 0, 0, "out of memory");
+    else /* no fsync: the sweep syncs once before its table (vd_sweep_sync_dir) */
+        st = vd_tmp_write_unsynced(path, j.out.p, j.out.len, err);
+    vd_json_free(&j);
+    return st;
 }
 
 /* write_json_now with its temporary locked while it is written: --resume
- * tells a dead writer's temporary from a live one by that lock (tmplock.c). */
+ * tells a dead writer's temporary from a live one by that lock (tmplock.c;
+ * a point file's writer takes it itself). */
 static vd_status write_json(const char *path, const vd_sweep_runner *r, const pinfo *p,
                             int point, vd_error *err)
 {
+    if (point)
+        return write_json_now(path, r, p, point, err);
     vd_tmp_lock h;
     vd_tmp_hold(&h, path);
     vd_status st = write_json_now(path, r, p, point, err);
@@ -359,8 +380,8 @@ static vd_status run_loaded(vd_sweep_runner *r, ppaths *pp, pinfo *p, int *verdi
 vd_status vd_sweep_run_point(vd_sweep_runner *r, long long id, int *verdict, vd_error *err)
 {
     const vd_sweep *sw = r->sw;
-    const char *vals[VD_SWEEP_MAX_AXES];
-    vd_sweep_point_values(sw, id, vals);
+    vd_sweep_point_values(sw, id, r->vals);
+    const char *const *vals = r->vals->v;
     vd_status st = set_point_values(r, vals, err);
     if (st != VD_OK)
         return st;
@@ -376,9 +397,10 @@ vd_status vd_sweep_run_point(vd_sweep_runner *r, long long id, int *verdict, vd_
     p.veh_hash = r->vehicle_sha256;
     memset(r->res, 0, sizeof *r->res);
     vd_scenario_free(r->sc); /* the previous point's tables */
-    vd_param_list params = {0};
-    st = vd_config_load_params(sw->scenario, r->ov, r->n_sets + sw->n_axes, r->sc, r->veh,
-                               &params, r->errs);
+    /* only the axes' parameters (their values in SI: values_si) */
+    vd_param_list params = {.only = r->axis_paths, .n_only = sw->n_axes};
+    st = vd_config_load_cached(r->cache, sw->scenario, r->ov, r->n_sets + sw->n_axes, r->sc,
+                               r->veh, &params, r->errs);
     if (st != VD_OK) {
         char reason[2048];
         load_reason(r->errs, reason, sizeof reason);
@@ -481,7 +503,8 @@ static vd_status check_point(const vd_sweep_manifest *m, vd_sweep_table *t,
         return vd_error_set(err, VD_ERR_INPUT, path, 0, 0, "values missing or incomplete");
     for (int a = 0; a < m->n_axes; a++) {
         const vd_jvalue *x = vd_jget(vals, m->axis_paths[a]);
-        const char *want = vd_sweep_manifest_value(m, a, id);
+        char wb[VD_SWEEP_VALUE_MAX];
+        const char *want = vd_sweep_manifest_value(m, a, id, wb);
         if (!x || x->kind != VD_JSTRING || strcmp(x->string, want) != 0)
             return vd_error_set(err, VD_ERR_INPUT, path, 0, 0,
                                 "values.%s is not '%s' as the manifest says", m->axis_paths[a],
@@ -615,9 +638,15 @@ void vd_sweep_table_init(vd_sweep_table *t, const vd_sweep_manifest *m, long lon
     t->m = m;
     t->first = first;
     t->end = end;
-    for (int a = 0; a < m->n_axes && a < VD_SWEEP_MAX_AXES; a++)
+    char vb[VD_SWEEP_VALUE_MAX];
+    for (int a = 0; a < m->n_axes && a < VD_SWEEP_MAX_AXES; a++) {
+        if (m->axis_range[a].on) { /* a range's values share one unit */
+            t->si_col[a] = has_unit(vd_sweep_manifest_value(m, a, 0, vb));
+            continue;
+        }
         for (int i = 0; i < m->axis_n[a] && !t->si_col[a]; i++)
             t->si_col[a] = has_unit(m->axis_values[a][i]);
+    }
 }
 
 void vd_sweep_table_count(vd_sweep_table *t, const vd_sweep_point *pt)
@@ -721,8 +750,9 @@ char *vd_sweep_table_csv_row(const vd_sweep_table *t, const vd_sweep_point *p, s
     int k = snprintf(id, sizeof id, "%lld", p->id);
     vd_buf_put(&b, id, (size_t)k);
     for (int a = 0; a < m->n_axes; a++) {
+        char vb[VD_SWEEP_VALUE_MAX];
         vd_buf_put(&b, ",", 1);
-        tfield(&b, vd_sweep_manifest_value(m, a, p->id));
+        tfield(&b, vd_sweep_manifest_value(m, a, p->id, vb));
         if (t->si_col[a]) {
             vd_buf_put(&b, ",", 1);
             tnumber(&b, p->si[a]);
