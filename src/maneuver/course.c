@@ -65,21 +65,8 @@ void vd_course_add_hold(vd_course *c, double s0, double s1, double r)
     }
 }
 
-void vd_course_place(vd_course *c, int n_listed, const vd_cone *listed, const vd_road *road)
-{
-    if (n_listed > 0) { /* listed cones replace the generated ones */
-        c->n_cones = 0;
-        for (int i = 0; i < n_listed; i++)
-            vd_course_add_cone(c, listed[i].s, listed[i].r);
-    }
-    for (int i = 0; i < c->n_cones; i++) {
-        double h, k;
-        vd_road_point(road, c->cones[i].s, c->cones[i].r, &c->cx[i], &c->cy[i], &h, &k);
-    }
-    vd_course_sort_cones(c);
-}
-
-void vd_course_sort_cones(vd_course *c)
+/* The by-station index of the cones (course.h: by_s, s_sorted, last_of). */
+static void vd_course_sort_cones(vd_course *c)
 {
     /* insertion sort by (station, index): at most VD_MAX_CONES, once */
     for (int i = 0; i < c->n_cones; i++) {
@@ -95,6 +82,21 @@ void vd_course_sort_cones(vd_course *c)
     for (int j = 0; j < c->n_cones; j++)
         c->last_of[j] = j > 0 && c->last_of[j - 1] > c->by_s[j] ? c->last_of[j - 1] : c->by_s[j];
 }
+
+void vd_course_place(vd_course *c, int n_listed, const vd_cone *listed, const vd_road *road)
+{
+    if (n_listed > 0) { /* listed cones replace the generated ones */
+        c->n_cones = 0;
+        for (int i = 0; i < n_listed; i++)
+            vd_course_add_cone(c, listed[i].s, listed[i].r);
+    }
+    for (int i = 0; i < c->n_cones; i++) {
+        double h, k;
+        vd_road_point(road, c->cones[i].s, c->cones[i].r, &c->cx[i], &c->cy[i], &h, &k);
+    }
+    vd_course_sort_cones(c);
+}
+
 
 void vd_course_offset(const vd_course *c, double s, double *r, double *dr, double *ddr)
 {

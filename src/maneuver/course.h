@@ -53,9 +53,6 @@ void vd_course_add_hold(vd_course *c, double s0, double s1, double r);
 /* Last: listed cones (n_listed > 0) replace the generated ones; every
  * cone's inertial position. */
 void vd_course_place(vd_course *c, int n_listed, const vd_cone *listed, const vd_road *road);
-/* The by-station index of the cones (by_s, s_sorted, last_of); part of
- * vd_course_place. */
-void vd_course_sort_cones(vd_course *c);
 
 /* Stations of a lane's cone pairs: s0 + (s1 - s0) i / n, i = 0..n. */
 int vd_course_lane_gates(double s0, double s1);
