@@ -159,15 +159,12 @@ vd_status vd_ctl_chain_step(vd_ctl_chain *c, const vd_model *m, vd_vehicle_input
         vd_ctl_read_sensors(m, in, c->stw_prev, c->dt, &bus);
     }
     c->stw_prev = in->stw_angle;
-    const vd_ctl_actuators *a = NULL; /* NULL: all zero (no controller before) */
+    static const vd_ctl_actuators none; /* before the first controller: all zero */
+    const vd_ctl_actuators *a = &none;
     for (int i = 0; i < c->n; i++) {
         ctl_inst *ci = &c->c[i];
         if (k == ci->next) {
-            vd_ctl_actuators w;
-            if (a)
-                w = *a;
-            else
-                memset(&w, 0, sizeof w);
+            vd_ctl_actuators w = *a;
             vd_status st = call_one(c, ci, &bus, &w, err);
             if (st != VD_OK)
                 return st;
