@@ -5,6 +5,7 @@
  * (file:line:col, or the --set), else "default". Walked from the same
  * tables the binder binds with, so a key cannot be bound and not listed. */
 #include <math.h>
+#include <fnmatch.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -156,14 +157,21 @@ static void pathf(char *buf, size_t n, const char *fmt, ...)
     va_end(ap);
 }
 
-/* One parameter; n: the node that gave it (NULL: the default). */
-/* Does the --set path pattern pat ('*' one component) name path, or (below)
- * a key inside it? */
+/* Does the --set path pattern pat name path, or (below) a key inside it?
+ * Component by component, each a shell pattern (fnmatch) as the loader
+ * expands a '*' of --set against the tree (load.c). */
 static int path_wanted(const char *pat, const char *path, int below)
 {
     for (;;) {
         size_t lp = strcspn(pat, "."), lq = strcspn(path, ".");
-        if (!(lp == 1 && pat[0] == '*') && (lp != lq || strncmp(pat, path, lp) != 0))
+        char cp[256], cq[256];
+        if (lp >= sizeof cp || lq >= sizeof cq)
+            return 0;
+        memcpy(cp, pat, lp);
+        cp[lp] = '\0';
+        memcpy(cq, path, lq);
+        cq[lq] = '\0';
+        if (fnmatch(cp, cq, 0) != 0)
             return 0;
         pat += lp;
         path += lq;
@@ -187,6 +195,7 @@ static int wanted(const walk *w, const char *path, int below)
     return 0;
 }
 
+/* One parameter; n: the node that gave it (NULL: the default). */
 static void emit(walk *w, const char *path, const char *value, const char *unit,
                  const cfg_node *n, int number)
 {
