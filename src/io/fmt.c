@@ -383,18 +383,20 @@ int vd_fmt_double(char *buf, double v)
  * stays short. Rounding: v * 10^d, half away from zero (truncating
  * v * 10^d +- 0.5), deterministic for a given double. Where v * 10^d would exceed 2^53, fewer decimals are used (the
  * double has no more digits); beyond 2^53 itself, vd_fmt_double. */
+const double vd_fmt_pow10[10] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+
 int vd_fmt_fixed(char *buf, double v, int decimals)
 {
-    static const double pow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+    const double *pow10 = vd_fmt_pow10;
     if (decimals < 0 || decimals > 9 || !isfinite(v))
         return vd_fmt_double(buf, v);
     double sv = v * pow10[decimals];
     /* keep the scaled value an exact integer in a double: beyond 2^53 the
      * resolution asked for is finer than the double itself; give up
      * decimals then (the text still carries all of the double's digits) */
-    while (!(fabs(sv) < 9007199254740992.0) && decimals > 0)
+    while (!(fabs(sv) < VD_FMT_SCALED_MAX) && decimals > 0)
         sv = v * pow10[--decimals];
-    if (!(fabs(sv) < 9007199254740992.0))
+    if (!(fabs(sv) < VD_FMT_SCALED_MAX))
         return vd_fmt_double(buf, v);
     return vd_fmt_fixed_scaled(buf, sv, decimals);
 }

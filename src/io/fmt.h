@@ -6,6 +6,8 @@
 
 /* "00" "01" ... "99" */
 extern const char vd_fmt_digit_pairs[201];
+/* 10^0 .. 10^9: the scales of vd_fmt_fixed's decimals */
+extern const double vd_fmt_pow10[10];
 
 /* vd_fmt_fixed(buf, v, decimals) for sv = v * 10^decimals (the same
  * double product vd_fmt_fixed forms) when |sv| < 2^53 and 0 <= decimals

@@ -388,7 +388,6 @@ vd_status vd_trace_open(vd_trace **out, const char *path, vd_format fmt, int nco
 
 vd_status vd_trace_set_decimals(vd_trace *t, const int *decimals, vd_error *err)
 {
-    static const double pow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
     free(t->decimals);
     free(t->scale);
     t->decimals = malloc((size_t)t->ncols * sizeof *t->decimals);
@@ -402,7 +401,7 @@ vd_status vd_trace_set_decimals(vd_trace *t, const int *decimals, vd_error *err)
     }
     memcpy(t->decimals, decimals, (size_t)t->ncols * sizeof *t->decimals);
     for (int i = 0; i < t->ncols; i++)
-        t->scale[i] = decimals[i] >= 0 && decimals[i] <= 9 ? pow10[decimals[i]] : NAN;
+        t->scale[i] = decimals[i] >= 0 && decimals[i] <= 9 ? vd_fmt_pow10[decimals[i]] : NAN;
     return VD_OK;
 }
 
