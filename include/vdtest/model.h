@@ -231,6 +231,10 @@ double vd_model_energy(const vd_model *m);
 
 /* Total-vehicle CG position, inertial [m]. */
 void vd_model_cg(const vd_model *m, double out[3]);
+/* sin and cos of roll and pitch of the state now (sin phi, cos phi,
+ * sin theta, cos theta): the model's cached values for this attitude, the
+ * same vd_sincos the step uses. */
+void vd_model_attitude_trig(const vd_model *m, double trig[4]);
 
 /* ---- the simulator's surface under the wheels (issue 14, --udp-in) ---------
  * A driving simulator that owns the road gives, per wheel, the height and

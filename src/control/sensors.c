@@ -42,19 +42,9 @@ int vd_ctl_sensor_find(const char *name)
  * g (-sin theta, cos theta sin phi, cos theta cos phi) upward). */
 static void accelerometer(const vd_model *m, double *ax, double *ay)
 {
-    double sp, st, ct;
-    const double *a = m->s.ang;
-    if (m->rot_valid && a[0] == m->rot_ang[0] && a[1] == m->rot_ang[1] && a[2] == m->rot_ang[2]) {
-        /* the model's cached sin/cos of roll and pitch for this attitude
-         * (the maneuver's CG query of this state made them): the same
-         * vd_sincos values, not computed again */
-        sp = m->rot_trig[0];
-        st = m->rot_trig[2];
-        ct = m->rot_trig[3];
-    } else {
-        sp = vd_sin(a[0]);
-        vd_sincos(a[1], &st, &ct);
-    }
+    double trig[4]; /* the model's cached sin/cos of roll and pitch */
+    vd_model_attitude_trig(m, trig);
+    double sp = trig[0], st = trig[2], ct = trig[3];
     *ax = m->out.acc_body[0] - VD_G * st;
     *ay = m->out.acc_body[1] + VD_G * ct * sp;
 }

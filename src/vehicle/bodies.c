@@ -44,6 +44,12 @@ void vd_model_rotation_refresh(vd_model *m)
     m->rot_valid = 1;
 }
 
+void vd_model_attitude_trig(const vd_model *m, double trig[4])
+{
+    double R[3][3];
+    vd_model_rotation(m, R, trig);
+}
+
 /* Cholesky factor of a symmetric positive definite 6x6 matrix, in place
  * (lower triangle). */
 static int chol6_factor(double A[6][6])
