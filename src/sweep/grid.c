@@ -203,14 +203,28 @@ long long sweep_step_count(double k)
     return (long long)floor(k + 1e-9 * (k > 1 ? k : 1)) + 1;
 }
 
+int sweep_value_text(char *buf, size_t n, double v, int decimals, const char *unit, int space)
+{
+    char num[400];
+    int k;
+    if (decimals >= 0) {
+        k = vd_sweep_format_number(num, sizeof num, v, decimals);
+    } else {
+        k = snprintf(num, sizeof num, "%.15g", v);
+        for (char *c = num; *c; c++)
+            if (*c == ',')
+                *c = '.';
+    }
+    if (k < 0)
+        return -1;
+    k = snprintf(buf, n, "%s%s%s", num, space && unit[0] ? " " : "", unit);
+    return k < 0 || (size_t)k >= n ? -1 : k;
+}
+
 int sweep_step_text(char *buf, size_t n, double from, double inc, long long i, int decimals,
                     const char *unit, int space)
 {
-    char num[400];
-    if (vd_sweep_format_number(num, sizeof num, from + (double)i * inc, decimals) < 0)
-        return -1;
-    int k = snprintf(buf, n, "%s%s%s", num, space && unit[0] ? " " : "", unit);
-    return k < 0 || (size_t)k >= n ? -1 : k;
+    return sweep_value_text(buf, n, from + (double)i * inc, decimals, unit, space);
 }
 
 /* Does the spacing have a representation with d decimals (to 3e-14 of
@@ -372,23 +386,8 @@ static int range_by_count(gload *L, const vd_sweep_axis *a, const cfg_node *c, c
 
 int vd_sweep_range_text(const vd_sweep_range *r, long long i, char *buf, size_t n)
 {
-    double v = r->from + (double)i * r->inc;
-    if (r->counted && i == r->count - 1)
-        v = r->to;
-    char num[400];
-    int k;
-    if (r->decimals >= 0) {
-        k = vd_sweep_format_number(num, sizeof num, v, r->decimals);
-    } else {
-        k = snprintf(num, sizeof num, "%.15g", v);
-        for (char *cc = num; *cc; cc++)
-            if (*cc == ',')
-                *cc = '.';
-    }
-    if (k < 0)
-        return -1;
-    k = snprintf(buf, n, "%s%s%s", num, r->space ? " " : "", r->unit);
-    return k < 0 || (size_t)k >= n ? -1 : k;
+    double v = r->counted && i == r->count - 1 ? r->to : r->from + (double)i * r->inc;
+    return sweep_value_text(buf, n, v, r->decimals, r->unit, r->space);
 }
 
 /* The range's generator (nothing per value: vd_sweep_range) with the
@@ -1019,13 +1018,18 @@ void vd_sweep_point_index(const vd_sweep *sw, long long id, int *idx)
     }
 }
 
-const char *vd_sweep_axis_value(const vd_sweep_axis *a, long long i, char *buf)
+const char *sweep_value_at(const vd_sweep_range *r, char *const *values, long long i, char *buf)
 {
-    if (!a->range.on)
-        return a->values[i];
-    if (vd_sweep_range_text(&a->range, i, buf, VD_SWEEP_VALUE_MAX) < 0)
+    if (!r->on)
+        return values[i];
+    if (vd_sweep_range_text(r, i, buf, VD_SWEEP_VALUE_MAX) < 0)
         buf[0] = '\0';
     return buf;
+}
+
+const char *vd_sweep_axis_value(const vd_sweep_axis *a, long long i, char *buf)
+{
+    return sweep_value_at(&a->range, a->values, i, buf);
 }
 
 void vd_sweep_point_values(const vd_sweep *sw, long long id, vd_sweep_vals *out)

@@ -4,6 +4,8 @@
 
 #include <stddef.h>
 
+#include "vdtest/sweep.h"
+
 /* A number with an optional unit: "0.55", "45 km/h", "1e-3", "-2.5deg". */
 typedef struct sweep_rnum {
     double v;
@@ -22,10 +24,15 @@ int sweep_scan_number(const char *s, sweep_rnum *r);
  * DistributionRange. k = (to - from)/step must be >= 0 and finite. */
 long long sweep_step_count(double k);
 
-/* The text of from + i*inc rounded to decimals places (vd_sweep_format_number)
- * followed by the unit (after a blank when space); -1 when it cannot be
- * printed. */
+/* The text of v rounded to decimals places (vd_sweep_format_number; -1: 15
+ * significant digits) followed by the unit (after a blank when space);
+ * its length, or -1 when it cannot be printed. */
+int sweep_value_text(char *buf, size_t n, double v, int decimals, const char *unit, int space);
+/* sweep_value_text of from + i*inc. */
 int sweep_step_text(char *buf, size_t n, double from, double inc, long long i, int decimals,
                     const char *unit, int space);
+/* Value i of a range axis (range on) or of a list's values, a range's
+ * printed into buf (VD_SWEEP_VALUE_MAX bytes; "" when it cannot be). */
+const char *sweep_value_at(const vd_sweep_range *r, char *const *values, long long i, char *buf);
 
 #endif

@@ -15,6 +15,8 @@
 #include "vdtest/io.h"
 #include "vdtest/sweep.h"
 #include "vdtest/util.h"
+
+#include "internal.h"
 #include "vdtest/version.h"
 
 #define IDENT_FORMAT "vdtest-sweep-1"
@@ -388,12 +390,8 @@ const char *vd_sweep_manifest_value(const vd_sweep_manifest *m, int a, long long
             seen_dim = m->axis_dim[k];
         }
     }
-    long long i = (id / stride) % m->axis_n[a];
-    if (!m->axis_range[a].on)
-        return m->axis_values[a][i];
-    if (vd_sweep_range_text(&m->axis_range[a], i, buf, VD_SWEEP_VALUE_MAX) < 0)
-        buf[0] = '\0';
-    return buf;
+    return sweep_value_at(&m->axis_range[a], m->axis_values[a], (id / stride) % m->axis_n[a],
+                          buf);
 }
 
 vd_status vd_sweep_from_manifest(const vd_sweep_manifest *m, vd_sweep *sw)
