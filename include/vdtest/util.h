@@ -10,6 +10,10 @@
 #define VD_DEG (180.0 / 3.14159265358979323846) /* degrees per radian */
 #define VD_KMH 3.6                              /* km/h per m/s */
 
+/* x is n dt for a whole n >= 1 (to 1e-9 of x): a period, a delay or a
+ * sample time the fixed step can keep. */
+int vd_whole_steps(double x, double dt);
+
 static inline double vd_clamp(double x, double lo, double hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);

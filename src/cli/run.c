@@ -354,8 +354,7 @@ static int load_inputs(run_ctx *c, const run_args *a)
 /* x a positive multiple of dt (0: no constraint)? */
 static int multiple_of(double x, double dt)
 {
-    double q = x / dt;
-    return x <= 0.0 || (llround(q) >= 1 && fabs((double)llround(q) * dt - x) <= 1e-9 * x);
+    return x <= 0.0 || vd_whole_steps(x, dt);
 }
 
 /* With --dt the controllers' periods and the sensor delays must still be

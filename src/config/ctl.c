@@ -410,9 +410,7 @@ static void check_periods(cfg_errs *errs, const vd_ctl_list *l, double dt, const
 {
     for (int i = 0; i < l->n; i++) {
         const vd_ctl_spec *s = &l->c[i];
-        double q = s->period / dt;
-        if (s->period > 0.0 &&
-            !(llround(q) >= 1 && fabs(llround(q) * dt - s->period) <= 1e-9 * s->period))
+        if (s->period > 0.0 && !vd_whole_steps(s->period, dt))
             cfg_errs_add(errs, s->fi, s->line, s->col,
                          "%s[%d] (%s): period %g s is not a multiple of the step %g s", where, i,
                          s->name, s->period, dt);
@@ -511,8 +509,7 @@ void cfg_check_ctl(cfg_errs *errs, vd_scenario *sc, const vd_vehicle_params *veh
     check_before(errs, sc, veh);
     for (int k = 0; k < VD_SENS_COUNT; k++) {
         const vd_ctl_sensor_cfg *c = &sc->sensors.s[k];
-        double q = c->delay / dt;
-        if (c->delay > 0.0 && fabs(llround(q) * dt - c->delay) > 1e-9 * c->delay)
+        if (c->delay > 0.0 && !vd_whole_steps(c->delay, dt))
             cfg_errs_add(errs, c->fi, c->line, c->col,
                          "sensors.%s.delay: %g s is not a multiple of the step %g s",
                          vd_ctl_sensor_name(k), c->delay, dt);

@@ -3,7 +3,6 @@
  * vd_config_validate_file. */
 #include <errno.h>
 #include <fnmatch.h>
-#include <math.h>
 #include <stdarg.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -1062,9 +1061,7 @@ static void check_driver_steps(cfg_binder *b, const cfg_node *root, vd_scenario 
         if (!e)
             continue;
         *given[k] = 1;
-        double q = v[k] / dt;
-        if (v[k] > 0.0 &&
-            !(llround(q) >= 1 && fabs((double)llround(q) * dt - v[k]) <= 1e-9 * v[k]))
+        if (v[k] > 0.0 && !vd_whole_steps(v[k], dt))
             cfg_bind_error(b, e->val,
                            "driver.%s: %g s is not a whole number of steps of %g s (the law "
                            "counts steps)",

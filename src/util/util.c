@@ -2,6 +2,7 @@
  * whole-file reads, full writes, CPUs and clocks. */
 #ifdef __linux__
 #define _GNU_SOURCE /* sched_getaffinity: the CPUs this process may use */
+#include <math.h>
 #include <sched.h>
 #endif
 #include <errno.h>
@@ -259,4 +260,10 @@ double vd_mono_now(void)
 double vd_cpu_now(void)
 {
     return clock_s(CLOCK_PROCESS_CPUTIME_ID);
+}
+
+int vd_whole_steps(double x, double dt)
+{
+    long long n = llround(x / dt);
+    return n >= 1 && fabs((double)n * dt - x) <= 1e-9 * x;
 }
