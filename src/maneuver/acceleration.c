@@ -54,9 +54,9 @@ static int observe(const vd_man_ctx *x, void *state, const vd_vehicle_inputs *in
     double *at[4] = {&st->t60, &st->t80, &st->t100, &st->t120};
     for (int k = 0; k < 4; k++)
         if (isnan(*at[k]) && kmh >= level[k])
-            *at[k] = vd_cross_time(t0, k0, t, kmh, level[k]);
+            *at[k] = vd_cross_at(t0, k0, t, kmh, level[k]);
     if (isnan(st->t402) && cg[0] >= 402.0)
-        st->t402 = vd_cross_time(t0, x0, t, cg[0], 402.0);
+        st->t402 = vd_cross_at(t0, x0, t, cg[0], 402.0);
     st->t_prev = t;
     st->kmh_prev = kmh;
     st->x_prev = cg[0];

@@ -70,7 +70,7 @@ double vd_ramp(double t, double t0, double dur, double amp)
     return amp * (t - t0) / dur;
 }
 
-double vd_cross_time(double t0, double y0, double t1, double y1, double y)
+double vd_cross_at(double t0, double y0, double t1, double y1, double y)
 {
     double d = y1 - y0;
     if (d == 0.0)

@@ -22,10 +22,10 @@ typedef struct braking_state {
     int have08, have01;
     double max_dyaw, max_dy, lock_time, slip_sum, slip_n, slip_max;
     int abs_seen;
-    /* the last step's time, speed, CG, yaw and distance: the brake onset is
-     * the start of the step in which the pedal moved, and the events below
-     * fall between two steps (vd_cross_time) */
-    double t_prev, v_prev, cg_prev[3], yaw_prev, s_prev, vp;
+    /* the last step's speed, CG, yaw and distance: the brake onset is the
+     * start of the step in which the pedal moved, and the events below fall
+     * between two steps (vd_cross_at) */
+    double v_prev, cg_prev[3], yaw_prev, s_prev;
     int have_prev;
 } braking_state;
 
@@ -112,18 +112,48 @@ static void brake_onset(braking_state *st, const vd_man_ctx *x, double t, double
     st->zb = c0[2];
     st->yawb = st->have_prev ? st->yaw_prev : x->m->s.ang[2];
     st->vb = st->have_prev ? st->v_prev : v;
-    st->vp = st->vb;
+    st->v_prev = st->vb;
     st->s_prev = 0.0;
 }
 
-static void remember(braking_state *st, double t, double v, const double cg[3], double yaw)
+static void remember(braking_state *st, double v, const double cg[3], double yaw)
 {
-    st->t_prev = t;
     st->v_prev = v;
     for (int k = 0; k < 3; k++)
         st->cg_prev[k] = cg[k];
     st->yaw_prev = yaw;
     st->have_prev = 1;
+}
+
+/* A braking step: the largest yaw and drift, the distances where the
+ * speed crosses its levels and the stop, each interpolated between this
+ * step and the last (speed against distance, against time). */
+static void while_braking(braking_state *st, const vd_man_ctx *x, const vd_vehicle_inputs *in,
+                          double t, double v, const double cg[3])
+{
+    const vd_model *m = x->m;
+    double sp = st->s_prev, sc = path(st, cg), vp = st->v_prev;
+    st->s_prev = sc;
+    double dyaw = fabs(m->s.ang[2] - st->yawb), dy = fabs(cg[1] - st->yb);
+    if (dyaw > st->max_dyaw)
+        st->max_dyaw = dyaw;
+    if (dy > st->max_dy)
+        st->max_dy = dy;
+    if (!st->have08 && v <= 0.8 * st->vb) {
+        st->have08 = 1;
+        st->s08 = vd_cross_at(sp, vp, sc, v, 0.8 * st->vb);
+    }
+    if (!st->have01 && v <= 0.1 * st->vb) {
+        st->have01 = 1;
+        st->s01 = vd_cross_at(sp, vp, sc, v, 0.1 * st->vb);
+    }
+    if (v > 10.0 / VD_KMH)
+        watch_wheels(m, st, in, x->dt);
+    if (!st->stopped && v < 0.02) {
+        st->stopped = 1;
+        st->t_stop = vd_cross_at(t - x->dt, vp, t, v, 0.02);
+        st->x_stop = vd_cross_at(sp, vp, sc, v, 0.02);
+    }
 }
 
 static int observe(const vd_man_ctx *x, void *state, const vd_vehicle_inputs *in)
@@ -134,34 +164,9 @@ static int observe(const vd_man_ctx *x, void *state, const vd_vehicle_inputs *in
     const double *cg = vd_man_cg(x);
     if (!st->braking && in->brake_pedal > 0.0)
         brake_onset(st, x, t, v, cg);
-    remember(st, t, v, cg, m->s.ang[2]);
-    if (!st->braking)
-        return 0;
-    double sp = st->s_prev, sc = path(st, cg);
-    st->s_prev = sc;
-    double dyaw = fabs(m->s.ang[2] - st->yawb), dy = fabs(cg[1] - st->yb);
-    if (dyaw > st->max_dyaw)
-        st->max_dyaw = dyaw;
-    if (dy > st->max_dy)
-        st->max_dy = dy;
-    /* the distances where the speed crosses its levels, interpolated
-     * between this step and the last (speed against distance) */
-    if (!st->have08 && v <= 0.8 * st->vb) {
-        st->have08 = 1;
-        st->s08 = vd_cross_time(sp, st->vp, sc, v, 0.8 * st->vb);
-    }
-    if (!st->have01 && v <= 0.1 * st->vb) {
-        st->have01 = 1;
-        st->s01 = vd_cross_time(sp, st->vp, sc, v, 0.1 * st->vb);
-    }
-    if (v > 10.0 / VD_KMH)
-        watch_wheels(m, st, in, x->dt);
-    if (!st->stopped && v < 0.02) {
-        st->stopped = 1;
-        st->t_stop = vd_cross_time(t - x->dt, st->vp, t, v, 0.02);
-        st->x_stop = vd_cross_time(sp, st->vp, sc, v, 0.02);
-    }
-    st->vp = v;
+    if (st->braking)
+        while_braking(st, x, in, t, v, cg);
+    remember(st, v, cg, m->s.ang[2]);
     return st->stopped && t > st->t_stop + 0.5;
 }
 

@@ -34,13 +34,13 @@ double vd_curvature_control(const vd_model *m, vd_curv_hold *h, double radius, d
 /* 0 before t0, amp after t0 + dur, linear between. */
 double vd_ramp(double t, double t0, double dur, double amp);
 
-/* The time a signal sampled at (t0, y0) and (t1, y1) crosses level y,
- * interpolated linearly between the samples (t1 when they are equal).
- * An event time taken as the first sample past the level is late by up
- * to a step (mean dt/2, first order in dt); interpolated, its error is
- * the signal's curvature over the step, second order (docs/performance.md,
- * "Accuracy per step"). */
-double vd_cross_time(double t0, double y0, double t1, double y1, double y);
+/* Where (at which time, or distance) a signal sampled at (t0, y0) and
+ * (t1, y1) crosses level y, interpolated linearly between the samples (t1
+ * when they are equal). An event taken at the first sample past the level
+ * is late by up to a step (mean dt/2, first order in dt); interpolated,
+ * its error is the signal's curvature over the step, second order
+ * (docs/performance.md, "Accuracy per CPU second"). */
+double vd_cross_at(double t0, double y0, double t1, double y1, double y);
 
 /* The time and value of the peak of three samples a step h apart, ym at
  * t - h, y at t (the largest) and yp at t + h: the vertex of the parabola

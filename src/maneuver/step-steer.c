@@ -100,8 +100,8 @@ static void finish(const vd_man_ctx *x, const void *state, vd_result *res)
         /* the 90 % crossing between this sample and the last */
         if (isnan(t90) && ri >= 0.9 * fabs(r))
             t90 = i == 0 ? 0.0
-                         : vd_cross_time((i - 1) * dt, st->r_hist[i - 1] * sg, i * dt, ri,
-                                         0.9 * fabs(r));
+                         : vd_cross_at((i - 1) * dt, st->r_hist[i - 1] * sg, i * dt, ri,
+                                       0.9 * fabs(r));
         if (ri > rpk) {
             rpk = ri;
             ipk = i;
