@@ -12,3 +12,8 @@ grid:
   maneuver.initial_speed: {from: 60 km/h, to: 80 km/h, step: 20 km/h}
 EOF2
 }
+
+# json FILE EXPR: a Python expression on the parsed JSON (as j)
+json() {
+    python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"
+}

@@ -21,11 +21,6 @@ setup() {
     cd "$BATS_TEST_TMPDIR"
 }
 
-# json FILE EXPR: a Python expression on the parsed JSON (as j)
-json() {
-    python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"
-}
-
 # master_rss STDERR_FILE: the master's peak RSS of the closing line [MiB]
 master_rss() {
     sed -n 's/.*peak RSS \([0-9.]*\) MiB, workers.*/\1/p' "$1" | tail -1

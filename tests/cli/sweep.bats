@@ -33,11 +33,6 @@ setup() {
     cd "$BATS_TEST_TMPDIR"
 }
 
-# json FILE EXPR: a Python expression on the parsed JSON (as j)
-json() {
-    python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"
-}
-
 # the point files of DIR are exactly 000000.json ... (N-1).json, no temporary files
 points_exactly() {
     local dir=$1 n=$2
