@@ -27,7 +27,7 @@ TEST(man_cross_at_linear_signal)
 TEST(man_peak_refine_parabola)
 {
     double tv = 0.28, h = 0.1, t = 0.25, peak;
-#define Y(x) (7.0 - 4.0 * ((x) - tv) * ((x) - tv))
+#define Y(x) (7.0 - 4.0 * ((x)-tv) * ((x)-tv))
     double tp = vd_peak_refine(t, h, Y(t - h), Y(t), Y(t + h), &peak);
     CHECK_NEAR(tp, tv, 1e-12);
     CHECK_NEAR(peak, 7.0, 1e-12);
