@@ -388,6 +388,15 @@ vd_status vd_ctl_guarded_step(const vd_ctl_plugin *d, void *self, const vd_ctl_s
     if (sig < 0)
         return vd_error_set(err, VD_ERR_INTERNAL, NULL, 0, 0,
                             "controller %s: cannot install the crash guard", name);
+    /* the stop timer expired, yet the call returned: its signal came late
+     * (a CPU timer is checked at the scheduler's ticks, and a loaded
+     * machine can deliver it after the call's end); the call used at
+     * least the stop time, the timer cannot say how much more */
+    if (timed && sig == 0 && used >= stop)
+        return vd_error_set(err, VD_ERR_CONTROLLER, NULL, 0, 0,
+                            "controller %s: t=%.4f s: call took more than %.0f us of CPU time "
+                            "(its stop), budget %.0f us",
+                            name, in->t, stop * 1e6, budget_s * 1e6);
     if (sig > 0 || (timed && used > budget_s))
         return step_fault(sig, used, budget_s, name, in->t, err);
     if (c.rc != 0) {

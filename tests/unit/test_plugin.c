@@ -326,9 +326,13 @@ TEST(plugin_budget)
         CHECK(vd_ctl_guarded_init(lib.def, &car, NULL, "spinner", &self, &err) == VD_OK);
         st = one_step(&lib, self, 0.0, 1e-3, &out, &err);
         CHECK(st == VD_ERR_CONTROLLER);
-        /* the timer at 10 budgets (10 ms) stops the 50 ms loop */
+        /* the timer at 10 budgets (10 ms) stops the 50 ms loop; on a loaded
+         * machine its signal can come after the call's end, and the call is
+         * then reported as having used more than the stop time */
         CHECK_MSG(strcmp(err.msg, "controller spinner: t=0.0000 s: call stopped after 10000 us of "
-                                  "CPU time, budget 1000 us") == 0,
+                                  "CPU time, budget 1000 us") == 0 ||
+                      strcmp(err.msg, "controller spinner: t=0.0000 s: call took more than 10000 "
+                                      "us of CPU time (its stop), budget 1000 us") == 0,
                   "'%s'", err.msg);
         lib.def->fini(self);
         /* with 10 ms the call returns (at 50 ms, before the stop at 100 ms)
