@@ -21,8 +21,10 @@ signals:
   "slip_*": {atol: 0.003}      # 0.3 % slip; locking wheels run from 10 % to 100 % within a few steps
   # the engine torque has a sharp peak where the gearbox shifts down near
   # the stop; a step earlier or later the peak falls elsewhere between two
-  # rows: measured up to 2.6x the 0.5 % band
-  eng_torq: {rtol: 2 %}
+  # rows: measured up to 2.6x the 0.5 % band; with the midpoint step
+  # (2026-12-18) the brake onset 1 ms earlier puts the last row's idle
+  # torque 1.27 N*m (2.2 % of the signal's peak) off at 4.32 s
+  eng_torq: {rtol: 3 %}
   # near the stop (where in the last row before rest the stopped tread
   # starts to stick, wheels.c, measured 1.7x the 0.5 % band alone) the
   # rear wheels' select-low ABS and the compliance steer

@@ -65,7 +65,9 @@ typedef struct vd_driver_target {
 typedef struct vd_driver_state {
     int started;
     double s_d;                  /* set-point station [m] */
-    double stw, throttle, brake; /* last commands (after limits) */
+    double stw, throttle, brake; /* last commands (after limits), at the step's end */
+    double stw_mean;             /* the last steering command before the delay line: the rate
+                                  * limiter's mean over the step, what the step applies */
     double stw_raw;              /* last steering-wheel angle before the rack-lag lead */
     int have_raw;
     int hint;         /* road segment hint */

@@ -181,7 +181,20 @@ typedef struct vd_model {
      * to each stage's check sum, so the hook costs no branch of its own) */
     double stage_bias[VD_STAGE_COUNT];
     int stage_bias_for;
+    /* the midpoint step's memory of the step before (model.c): its
+     * accelerations at its midpoint (chassis u' .. r', carriers), the mean
+     * rates of the wheel spins and the engine speed over it, and its
+     * outputs at its midpoint; none (have_mid = 0) after vd_model_init, the
+     * start equilibrium or vd_model_forget */
+    double acc_mid[6], zdd_mid[VD_NWHEEL], spin_rate[VD_NWHEEL + 1];
+    vd_vehicle_out out_mid;
+    int have_mid;
 } vd_model;
+
+/* Forget the step before: for a state set from outside (a reset to the
+ * start, a test's state), whose rates the step must not extrapolate from
+ * the last step's. */
+void vd_model_forget(vd_model *m);
 
 /* Road-wheel angle [rad] (kept as its tangent in the step: no trig there). */
 double vd_wheel_steer(const vd_wheel_out *w);
@@ -210,14 +223,22 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
  * INFINITY without a road, the state then unchanged). */
 double vd_model_equilibrium(vd_model *m, const vd_vehicle_inputs *in);
 
-/* Before a run: the explicit (symplectic Euler) part of the step is stable
- * and accurate only while dt * omega stays below ~1 for its stiffest mode,
- * the wheel hop (carrier on tire + spring + bump stop). Returns
+/* Before a run: the explicit part of the step (the chassis and carriers
+ * at the predicted midpoint) is stable only while dt * omega stays below
+ * ~1 for its stiffest mode, the wheel hop (carrier on tire + spring + bump
+ * stop), and dt * c / m below 1/2 for the carrier's damping. Returns
  * VD_ERR_DIVERGED with a message naming the axle, the mode's frequency and
  * the largest usable dt when dt is too large for the parameters. */
 vd_status vd_model_check_step(const vd_model *m, double dt, vd_error *err);
 
-/* Advance by dt. Returns VD_ERR_DIVERGED when a value becomes non-finite
+/* Advance by dt: the explicit midpoint step (docs/model.md#integration):
+ * the stages at the state of t + dt/2 (the chassis' and carriers' pose
+ * from the step's start, their velocities from the last step's midpoint
+ * accelerations; the lagged states, spins and tread deflections solved
+ * linearly implicitly over the first half), the accelerations there
+ * carried over the whole step, the lagged states extrapolated to its end;
+ * second order in dt. The inputs are the step's: its mean (the maneuvers
+ * evaluate their laws at t + dt/2). Returns VD_ERR_DIVERGED when a value becomes non-finite
  * or absurd, err naming the stage that computed it (or first computed
  * from it) and the variable: "t=%.4f s: STAGE: NAME not finite" (NAME_FL
  * .. NAME_RR for a wheel's), "t=... s: tires: wheel spin above 2000

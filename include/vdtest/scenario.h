@@ -81,7 +81,7 @@ typedef struct vd_external_params {
 #define VD_MAX_SIGNALS 128
 
 typedef struct vd_sim_params {
-    double dt;          /* integration step [s], 0.1e-3 .. 2e-3 */
+    double dt;          /* integration step [s], 2e-5 .. 5e-3 */
     double duration;    /* maximum simulated time [s] */
     double output_rate; /* trace rows per simulated second [Hz] */
     vd_format format;

@@ -30,7 +30,7 @@
 #include "vdtest/summary.h"
 
 #define DT_MIN 2e-5
-#define DT_MAX 2e-3
+#define DT_MAX 5e-3
 
 static const char usage_text[] =
     "usage: vdtest run [SCENARIO.yaml] [-o DIR] [--set PATH=VALUE]...\n"
@@ -51,7 +51,7 @@ static const char usage_text[] =
     "  --rate HZ              trace rows per simulated second, e.g. 100 or \"50 Hz\";\n"
     "                         > 0 and at most 1/dt (default: the scenario's)\n"
     "  --dt S                 integration step, e.g. 0.001 or \"0.5 ms\";\n"
-    "                         0.02 ms to 2 ms (default: the scenario's)\n"
+    "                         0.02 ms to 5 ms (default: the scenario's)\n"
     "  --realtime             pace the run to the wall clock (absolute deadlines on\n"
     "                         CLOCK_MONOTONIC); overruns and jitter go into\n"
     "                         summary.json; the results do not change\n"
@@ -270,7 +270,7 @@ static int parse_step_rate(run_args *a)
         if ((rc = parse_quantity("--dt", a->dt_text, VD_DIM_TIME, &a->dt)) != 0)
             return rc;
         if (!(a->dt >= DT_MIN * (1 - 1e-9) && a->dt <= DT_MAX * (1 + 1e-9)))
-            return vd_usage_error("run", "--dt '%s': out of range (0.02 ms to 2 ms)", a->dt_text);
+            return vd_usage_error("run", "--dt '%s': out of range (0.02 ms to 5 ms)", a->dt_text);
     }
     if (a->rate_text) {
         if ((rc = parse_quantity("--rate", a->rate_text, VD_DIM_FREQ, &a->rate)) != 0)

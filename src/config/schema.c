@@ -1245,7 +1245,7 @@ static const cfg_key sim_keys[] = {
      .kind = K_CUSTOM,
      .fn = bind_signals,
      .doc = "trace columns: all, default, or a list of names (vdtest signals)"},
-    DNUM(SIM, dt, VD_DIM_TIME, VD_R_CC(2e-5, 2e-3), "integration step"),
+    DNUM(SIM, dt, VD_DIM_TIME, VD_R_CC(2e-5, 5e-3), "integration step"),
     DNUM(SIM, duration, VD_DIM_TIME, VD_R_OC(0, 1e5),
          "longest simulated time (a maneuver may end sooner)"),
     DNUM(SIM, output_rate, VD_DIM_FREQ, VD_R_OC(0, 1e4), "trace rows per simulated second"),

@@ -33,8 +33,10 @@ static const vd_ctl_param_def params[] = {
 
 typedef struct abs_pi {
     double target, kp, ki, min_speed, ymr, h;
-    double integ[VD_CTL_NWHEEL]; /* slip-error integral per wheel [s] */
-    double brake_time;           /* time since the pedal was applied [s] */
+    double integ[VD_CTL_NWHEEL];  /* slip-error integral per wheel [s] */
+    double u_prev[VD_CTL_NWHEEL]; /* the PI's last output, before the midpoint's */
+    int have[VD_CTL_NWHEEL];
+    double brake_time; /* time since the pedal was applied [s] */
 } abs_pi;
 
 static void *init(const vd_ctl_vehicle *car, const double *param, char *err, size_t errlen)
@@ -64,7 +66,14 @@ static double pi_share(abs_pi *a, int i, double slip)
     if (a->ki > 0.0 && a->integ[i] > 1.0 / a->ki)
         a->integ[i] = 1.0 / a->ki;
     double u = a->kp * e + a->ki * a->integ[i];
-    return u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+    u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+    /* a continuous PI run every step: the model's step applies its value
+     * at the step's midpoint, the output extrapolated by half its last
+     * change (as the maneuvers' speed control does: maneuver/blocks.c) */
+    double um = a->have[i] ? u + 0.5 * (u - a->u_prev[i]) : u;
+    a->u_prev[i] = u;
+    a->have[i] = 1;
+    return um < 0.0 ? 0.0 : (um > 1.0 ? 1.0 : um);
 }
 
 /* Select-low on the rear axle, the yaw-moment build-up cap on the front. */
@@ -94,6 +103,7 @@ static int step(void *self, const vd_ctl_sensors *in, vd_ctl_actuators *out, cha
         frac[i] = 1.0;
         if (!on) {
             a->integ[i] = 0.0;
+            a->have[i] = 0;
             continue;
         }
         double u = pi_share(a, i, -in->wheel_slip[i]);

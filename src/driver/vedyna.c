@@ -19,10 +19,21 @@ static double uu_signed(double u)
     return fabs(u) > 1.0 ? u : (u >= 0 ? 1.0 : -1.0);
 }
 
-static double rate_limit(double prev, double want, double rate, double dt)
+/* A driver's rate limit, in continuous time over the step: the command
+ * moves from prev towards want at the rate until it gets there. Returns
+ * its value at the step's end; *mean is its mean over the step, what the
+ * step applies (the model's step takes the mean of its inputs: a ramp at
+ * the rate limit is its midpoint value, not its end's). */
+static double rate_limit(double prev, double want, double rate, double dt, double *mean)
 {
-    double d = rate * dt;
-    return prev + clamp(want - prev, -d, d);
+    double d = rate * dt, w = want - prev, a = fabs(w);
+    double end = prev + clamp(w, -d, d);
+    double sg = w >= 0.0 ? 1.0 : -1.0;
+    if (a >= d)
+        *mean = prev + sg * 0.5 * d;
+    else /* reached at t* = a / rate: a (1 - t* / (2 dt)) */
+        *mean = prev + sg * a * (1.0 - 0.5 * a / d);
+    return end;
 }
 
 void vd_driver_init(const vd_driver_params *dp, double dt, vd_driver_state *ds)
@@ -191,12 +202,10 @@ void vd_driver_step(const vd_driver_params *dp, const vd_road *road, const vd_mo
     }
     /* a driver's limits */
     stw = clamp(stw, -dp->max_stw_angle, dp->max_stw_angle);
-    stw = rate_limit(ds->stw, stw, dp->max_stw_rate, dt);
-    thr = rate_limit(ds->throttle, thr, dp->max_pedal_rate, dt);
-    brk = rate_limit(ds->brake, brk, dp->max_pedal_rate, dt);
-    ds->stw = stw;
-    ds->throttle = thr;
-    ds->brake = brk;
+    ds->stw = rate_limit(ds->stw, stw, dp->max_stw_rate, dt, &stw);
+    ds->throttle = rate_limit(ds->throttle, thr, dp->max_pedal_rate, dt, &thr);
+    ds->brake = rate_limit(ds->brake, brk, dp->max_pedal_rate, dt, &brk);
+    ds->stw_mean = stw;
     /* transport delay */
     if (ds->n_delay > 0) {
         /* a ring of n_delay slots: what goes in now comes out n_delay steps later */

@@ -19,7 +19,9 @@
  * resistance through the current gear), conditional integration: the
  * throttle [0, 1] that holds v_set [m/s]. */
 typedef struct vd_speed_hold {
-    double i; /* integral of the speed error [m] */
+    double i;      /* integral of the speed error [m] */
+    double u_prev; /* the last output (the midpoint's: blocks.c mid_out) */
+    int have;
 } vd_speed_hold;
 double vd_speed_control(const vd_model *m, vd_speed_hold *h, double v_set, double dt);
 
@@ -27,7 +29,9 @@ double vd_speed_control(const vd_model *m, vd_speed_hold *h, double v_set, doubl
 /* A steering robot on a circle: feed-forward L/R plus PI on the path
  * curvature error (yaw rate / speed); the steering-wheel angle [rad]. */
 typedef struct vd_curv_hold {
-    double i; /* integral of the curvature error [s/m] */
+    double i;      /* integral of the curvature error [s/m] */
+    double u_prev; /* the last output (the midpoint's: blocks.c mid_out) */
+    int have;
 } vd_curv_hold;
 double vd_curvature_control(const vd_model *m, vd_curv_hold *h, double radius, double dt);
 
@@ -103,8 +107,10 @@ double vd_ol_sine_end(const vd_ol_sine *s, double *sweep);
  * never both pedals. neutral: the gearbox is in neutral (brakes only). */
 typedef struct vd_accel_hold {
     int started;
-    double v_ref; /* [m/s] */
-    double i;     /* integral of the speed error [m] */
+    double v_ref;          /* [m/s] */
+    double i;              /* integral of the speed error [m] */
+    double u_prev, b_prev; /* the last throttle and brake (blocks.c mid_out) */
+    int have;
 } vd_accel_hold;
 void vd_accel_control(const vd_model *m, vd_accel_hold *h, double a, int neutral, double dt,
                       vd_vehicle_inputs *in);

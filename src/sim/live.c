@@ -248,6 +248,7 @@ static void hold_packet(vd_live *l, vd_model *m, const vd_pkt_in *p)
     if (p->reset && !l->last_reset) {
         double t = m->s.t; /* the car back at its start; the clock goes on */
         *m = *l->snap;
+        vd_model_forget(m);
         m->s.t = t;
         l->resets++;
     }

@@ -224,11 +224,14 @@ static void chain_result(const vd_ctl_chain *c, double dt, vd_result *res)
 }
 
 /* Step k (from t = (k - 1) dt): the maneuver's inputs, the controllers'
- * requests into in->ctl, the model's step. */
+ * requests into in->ctl, the model's step. The maneuver's time laws are
+ * read at the step's midpoint: the model's step takes the mean of its
+ * inputs over the step (vd_model_step), and a ramp's or a sine's mean is
+ * its midpoint value. */
 static vd_status step_once(vd_model *m, vd_man_run *mr, vd_ctl_chain *chain, const vd_live *lv,
                            long long k, double dt, vd_vehicle_inputs *in, vd_error *err)
 {
-    vd_man_run_inputs(mr, (double)(k - 1) * dt, in);
+    vd_man_run_inputs(mr, ((double)k - 0.5) * dt, in);
     if (lv) /* the simulator's driver and forces (docs/udp.md) */
         vd_live_inputs(lv, m, in);
     vd_status st = vd_ctl_chain_step(chain, m, in, err);

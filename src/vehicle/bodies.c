@@ -3,9 +3,10 @@
  * Kane's (Jourdain's) principle with the partial velocities
  *   v_i = V + W x rho_i + zeta_dot_i e_i;
  * the 10 x 10 mass matrix of chassis + carriers is reduced to 6 x 6 by
- * eliminating the (diagonal) carrier block and solved by Cholesky; then
- * semi-implicit (symplectic) Euler: velocities from the forces at the
- * current positions, positions from the new velocities. */
+ * eliminating the (diagonal) carrier block and solved by Cholesky. The
+ * step is the explicit midpoint rule (model.c): vd_bodies_mid_pose puts
+ * the bodies at t + h/2, vd_bodies_accel gives their accelerations there,
+ * vd_bodies_end carries them over the step. */
 #include <math.h>
 #include <string.h>
 
@@ -197,7 +198,7 @@ static void generalised_forces(const vd_vehicle_params *p, const vd_model_geom *
      * lumped per carrier as G_i = m_i (g - c_i) acting at rho_i. The
      * W x V part is left out here, for chassis and carriers alike: it is a
      * uniform acceleration field on every body, so its generalised response
-     * is exactly V' = -W x V, W' = 0, zeta'' = 0, and integrate() applies it
+     * is exactly V' = -W x V, W' = 0, zeta'' = 0, and vd_bodies_end applies it
      * as the exact (Cayley) rotation of V, which keeps |V| (rotate_v). */
     double w2 = vd_dot(W, W);
     for (int i = 0; i < VD_NWHEEL; i++) {
@@ -273,32 +274,6 @@ static void rotate_v(double V[3], const double W[3], double h)
         V[k] += f * (qv[k] + qqv[k]);
 }
 
-/* Velocities, then positions (symplectic Euler); Euler-angle rates from the
- * body rates. */
-static void integrate(vd_vehicle_state *s, vd_step_ctx *c)
-{
-    double h = c->h;
-    rotate_v(s->vel, s->rate, h);
-    for (int k = 0; k < 3; k++) {
-        s->vel[k] += h * c->acc[k];
-        s->rate[k] += h * c->acc[3 + k];
-    }
-    for (int i = 0; i < VD_NWHEEL; i++) {
-        s->w[i].zeta_dot += h * c->zdd[i];
-        s->w[i].zeta += h * s->w[i].zeta_dot;
-    }
-    const double *trig = c->trig;
-    double sf = trig[0], cf = trig[1], ict = 1.0 / trig[3], tt = trig[2] * ict;
-    double pq = s->rate[0], q = s->rate[1], r = s->rate[2];
-    double vw[3];
-    vd_mulv(c->R, s->vel, vw);
-    for (int k = 0; k < 3; k++)
-        s->pos[k] += h * vw[k];
-    s->ang[0] += h * (pq + (q * sf + r * cf) * tt);
-    s->ang[1] += h * (q * cf - r * sf);
-    s->ang[2] += h * (q * sf + r * cf) * ict;
-}
-
 int vd_bodies_accel(const vd_vehicle_params *p, const vd_model_geom *g, vd_mass_cache *mc,
                     const vd_vehicle_state *s, const vd_vehicle_inputs *in, vd_step_ctx *c,
                     vd_vehicle_out *out)
@@ -325,18 +300,67 @@ int vd_bodies_accel(const vd_vehicle_params *p, const vd_model_geom *g, vd_mass_
     return 0;
 }
 
-/* Out of line: VD_OUT_OF_LINE in internal.h says why. */
-VD_OUT_OF_LINE int vd_bodies_stage(const vd_vehicle_params *p, const vd_model_geom *g,
-                                   vd_mass_cache *mc, vd_vehicle_state *s,
-                                   const vd_vehicle_inputs *in, vd_step_ctx *c,
-                                   vd_vehicle_out *out)
+/* Euler-angle rates of the body rates W at the attitude of trig (sin/cos
+ * of roll, pitch), times h, added to ang. */
+static void add_euler_rates(double ang[3], const double trig[4], const double W[3], double h)
 {
-    if (vd_bodies_accel(p, g, mc, s, in, c, out) != 0)
-        return -1;
-    integrate(s, c);
-    s->t += c->h;
-    out->speed = sqrt(s->vel[0] * s->vel[0] + s->vel[1] * s->vel[1]);
-    out->sideslip = out->speed > 0.5 ? vd_atan2(s->vel[1], s->vel[0]) : 0.0;
-    out->total_fz = c->fz[0] + c->fz[1] + c->fz[2] + c->fz[3];
-    return 0;
+    double sf = trig[0], cf = trig[1], ict = 1.0 / trig[3], tt = trig[2] * ict;
+    double q = W[1], r = W[2];
+    ang[0] += h * (W[0] + (q * sf + r * cf) * tt);
+    ang[1] += h * (q * cf - r * sf);
+    ang[2] += h * (q * sf + r * cf) * ict;
+}
+
+void vd_bodies_mid_pose(vd_vehicle_state *s, double R[3][3], const double trig[4],
+                        const double acc[6], const double zdd[VD_NWHEEL], double h)
+{
+    double hh = 0.5 * h, vw[3];
+    /* the pose: half a step at the start velocities (an O(h^2) error of
+     * the midpoint's pose moves its forces by O(h^2): the step stays
+     * second order) */
+    vd_mulv(R, s->vel, vw);
+    for (int k = 0; k < 3; k++)
+        s->pos[k] += hh * vw[k];
+    add_euler_rates(s->ang, trig, s->rate, hh);
+    /* the velocities: half a step of the last step's midpoint
+     * accelerations, V turned by W over it */
+    rotate_v(s->vel, s->rate, hh);
+    for (int k = 0; k < 3; k++) {
+        s->vel[k] += hh * acc[k];
+        s->rate[k] += hh * acc[3 + k];
+    }
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        s->w[i].zeta += hh * s->w[i].zeta_dot;
+        s->w[i].zeta_dot += hh * zdd[i];
+    }
+}
+
+void vd_bodies_end(vd_vehicle_state *s, const vd_vehicle_state *s0, vd_step_ctx *c, double h)
+{
+    /* velocities: V turned by the midpoint rate over the step (Cayley: the
+     * midpoint rule of V' = -W x V, which keeps |V|), plus the midpoint
+     * accelerations */
+    double W[3], Wm[3], V[3], Vm[3];
+    memcpy(W, s->rate, sizeof W); /* the rate at the midpoint */
+    memcpy(V, s0->vel, sizeof V);
+    rotate_v(V, W, h);
+    for (int k = 0; k < 3; k++) {
+        s->vel[k] = V[k] + h * c->acc[k];
+        s->rate[k] = s0->rate[k] + h * c->acc[3 + k];
+        Vm[k] = 0.5 * (s0->vel[k] + s->vel[k]);
+        Wm[k] = 0.5 * (s0->rate[k] + s->rate[k]);
+    }
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        double zd = s0->w[i].zeta_dot + h * c->zdd[i];
+        s->w[i].zeta = s0->w[i].zeta + 0.5 * h * (s0->w[i].zeta_dot + zd);
+        s->w[i].zeta_dot = zd;
+    }
+    /* positions by the midpoint rule: the mean velocity through the
+     * midpoint's attitude (c->R, c->trig) */
+    double vw[3];
+    vd_mulv(c->R, Vm, vw);
+    for (int k = 0; k < 3; k++)
+        s->pos[k] = s0->pos[k] + h * vw[k];
+    memcpy(s->ang, s0->ang, sizeof s->ang);
+    add_euler_rates(s->ang, c->trig, Wm, h);
 }

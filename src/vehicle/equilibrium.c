@@ -148,6 +148,8 @@ static int eq_residual(eq_problem *e, const double *q, double *r)
     memset(&c, 0, sizeof c);
     c.h = EQ_H;
     c.t0 = s->t;
+    c.t1 = s->t + EQ_H;
+    c.s0 = NULL;
     c.damping = !m->sw.no_damping;
     c.no_tire_forces = m->sw.no_tire_forces;
     c.env = e->in ? e->in->env : NULL; /* the simulator's surface (model.h) */
@@ -390,5 +392,6 @@ double vd_model_equilibrium(vd_model *m, const vd_vehicle_inputs *in)
         q[15] = m->s.engine_speed;
         nr = eq_solve(&e, q);
     }
+    vd_model_forget(m); /* a new state: nothing of a step before to extrapolate from */
     return nr;
 }

@@ -163,13 +163,21 @@ static int find_not_finite(const vd_model *m, const vd_vehicle_inputs *in, const
                            int k, char *what, size_t n)
 {
     const stage_def *sd = &stages[k];
-    for (int pass = 1; pass >= 0; pass--) /* inputs, then outputs */
+    /* the state's inputs at the step's start first (c->s0): the stages run
+     * at the midpoint, whose state is made from all of the start's (a bad
+     * velocity spoils the midpoint's pose too), then the inputs, then the
+     * outputs */
+    for (int pass = 2; pass >= 0; pass--)
         for (int j = 0; j < sd->n; j++) {
             const svar *v = &sd->v[j];
-            if (v->input != pass)
+            if (v->input != (pass > 0) || (pass == 2 && (v->base != B_STATE || !c->s0)))
                 continue;
             for (int i = 0; i < (v->stride ? VD_NWHEEL : 1); i++) {
-                if (isfinite(*var_at(v, i, m, in, c)))
+                const double *x =
+                    pass == 2 ? (const double *)(const void *)((const char *)c->s0 + v->off +
+                                                               (size_t)i * v->stride)
+                              : var_at(v, i, m, in, c);
+                if (isfinite(*x))
                     continue;
                 if (v->stride)
                     snprintf(what, n, "%s_%s not finite", v->name, wheel_names[i]);
@@ -235,7 +243,7 @@ vd_status vd_stage_fail(vd_model *m, const vd_vehicle_inputs *in, const vd_step_
                         vd_error *err)
 {
     vd_step_ctx *c = (vd_step_ctx *)cc; /* the hook writes the step's own context */
-    double t = c->t0 + c->h;            /* the time the step was to reach (s->t + h) */
+    double t = c->t1;                   /* the time the step was to reach (s->t + h) */
     char what[96];
     if (m->sw.inject_nan_stage == k) {
         /* the hook: poison, then the stage's own check must fail */

@@ -17,8 +17,11 @@
  *   suspension  strut and anti-roll-bar forces on the carriers (suspension.c)
  *   aero        drag and lift, once                           (aero.c)
  *   bodies      generalised forces, the reduced 6x6 mass matrix and its
- *               solve, carrier and CG accelerations, symplectic-Euler
- *               integration, speed/sideslip outputs           (bodies.c)
+ *               solve, carrier and CG accelerations (bodies.c)
+ *
+ * The stages run at the step's midpoint with the half step c->h; model.c's
+ * vd_model_step puts the state there first and carries it to the step's
+ * end after (the explicit midpoint rule: docs/model.md#integration).
  *
  * After each stage a finite check (vd_stage_ok) sums the stage's outputs (a
  * NaN or Inf propagates through the sum) and tests its limits; only when
@@ -95,13 +98,15 @@ typedef struct vd_drive {
     double ratio;          /* total ratio gear x final drive [-] */
 } vd_drive;
 
-/* Torques at the current state; wheel speeds give the turbine speed. */
-void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g,
-                        const vd_vehicle_state *s, double throttle, int neutral, vd_drive *d,
-                        int hint[4]);
+/* Torques in gear at the wheel spins omega (they give the turbine speed)
+ * and the engine speed we. */
+void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g, int gear,
+                        const double omega[VD_NWHEEL], double we, double throttle, int neutral,
+                        vd_drive *d, int hint[4]);
 /* Engine speed update (semi-implicit) and gear shifting. */
 void vd_powertrain_advance(const vd_powertrain_params *p, const vd_model_geom *g,
-                           vd_vehicle_state *s, const vd_drive *d, double throttle, double h);
+                           vd_vehicle_state *s, const vd_drive *d, double throttle,
+                           double we_eval, double h);
 /* Pump capacity 1/K^2 vs speed ratio from the K-factor points. */
 void vd_converter_capacity(const vd_converter_params *c, vd_curve *cap);
 /* Gear for a turbine speed when starting a run at speed. */
@@ -122,9 +127,11 @@ void vd_brakes_step(const vd_brake_params *b, vd_vehicle_state *s, double pedal,
 
 /* ---- the step's context: what one stage hands the next ---------------------- */
 typedef struct vd_step_ctx {
-    double h;    /* step [s] */
-    double t0;   /* time at the step's start [s] */
-    int damping; /* dampers and tire radial damping on (vd_model_switches) */
+    double h;  /* step [s] */
+    double t0; /* time at the step's start [s] */
+    double t1; /* the time the step reaches (t0 + the model's step; h is half of it) [s] */
+    const vd_vehicle_state *s0; /* the state at the step's start (NULL: the equilibrium's) */
+    int damping;                /* dampers and tire radial damping on (vd_model_switches) */
     int no_tire_forces;
     double R[3][3];          /* body -> inertial at the step's start */
     double trig[4];          /* sin/cos of roll, pitch */
@@ -147,6 +154,11 @@ typedef struct vd_step_ctx {
     /* powertrain */
     vd_drive dr;
     double kd_common; /* d(shaft torque)/d(wheel speed) share before the split [N m s] */
+    /* the wheel spins and (last) the engine speed predicted for the step's
+     * midpoint, where the powertrain is evaluated (model.c); spin_pred = 0
+     * (the equilibrium's vanishing step): the state's */
+    double spin_mid[VD_NWHEEL + 1];
+    int spin_pred;
     /* tires */
     double fxd[VD_NWHEEL], fyd[VD_NWHEEL]; /* dynamic tire forces, contact frame [N] */
     double wdot[VD_NWHEEL];                /* spin acceleration over the step [rad/s^2] */
@@ -226,27 +238,25 @@ void vd_contact_stage(const vd_vehicle_params *p, const vd_model_geom *g,
 /* brakes.c: the wheel pressures under the controllers' requests (in->ctl). */
 void vd_brakes_stage(const vd_vehicle_params *p, vd_vehicle_state *s,
                      const vd_vehicle_inputs *in, vd_step_ctx *c, const vd_vehicle_out *out);
-/* powertrain.c: torques at the present state, then the engine speed and
- * gear advanced (semi-implicit in the pump load). */
+/* powertrain.c: torques at the spins of c->spin_mid (or the state's), then
+ * the engine speed and gear advanced (semi-implicit in the pump load). */
 void vd_powertrain_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_vehicle_state *s,
                          const vd_vehicle_inputs *in, int hint[4], vd_step_ctx *c,
                          vd_vehicle_out *out);
 /* wheels.c: the tire forces and the wheel spin + deflection solve. */
 void vd_wheels_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_vehicle_state *s,
                      vd_step_ctx *c, vd_vehicle_out *out);
+/* wheels.c: the spins and tread deflections at the step's end from their
+ * start (s0) and the midpoint values vd_wheels_stage left in s (model.c's
+ * step); a braked wheel is not turned backwards, a held one stays held. */
+void vd_wheels_end(vd_vehicle_state *s, const vd_vehicle_state *s0, const vd_step_ctx *c,
+                   const vd_vehicle_out *out);
 /* suspension.c: strut (spring, damper, stops) and anti-roll-bar forces. */
 void vd_suspension_stage(const vd_vehicle_params *p, const vd_model_geom *g,
                          const vd_vehicle_state *s, vd_step_ctx *c);
 /* aero.c: drag and lift from the forward speed. */
 void vd_aero_stage(const vd_aero_params *ae, const vd_model_geom *g, const vd_vehicle_state *s,
                    vd_step_ctx *c);
-/* bodies.c: generalised forces, mass matrix (refreshed when a carrier has
- * moved), the solve, CG acceleration, integration. Nonzero when the mass
- * matrix is not positive definite. */
-int vd_bodies_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_mass_cache *mc,
-                    vd_vehicle_state *s, const vd_vehicle_inputs *in, vd_step_ctx *c,
-                    vd_vehicle_out *out);
-
 /* bodies.c: the bodies stage without the integration: generalised forces,
  * the mass matrix (refreshed when a carrier has moved) and the solve into
  * c->acc, c->zdd (the W x V rotation of V excepted, see rotate_v), and
@@ -255,6 +265,18 @@ int vd_bodies_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_mass_
 int vd_bodies_accel(const vd_vehicle_params *p, const vd_model_geom *g, vd_mass_cache *mc,
                     const vd_vehicle_state *s, const vd_vehicle_inputs *in, vd_step_ctx *c,
                     vd_vehicle_out *out);
+
+/* bodies.c: the chassis and carriers from the step's start to its
+ * midpoint, in place: positions half a step at the start velocities
+ * (through the attitude R, trig: sin/cos of roll, pitch), velocities half a
+ * step at the accelerations acc (u' .. r') and zdd (carriers) of the step
+ * before (zero at the first). */
+void vd_bodies_mid_pose(vd_vehicle_state *s, double R[3][3], const double trig[4],
+                        const double acc[6], const double zdd[VD_NWHEEL], double h);
+/* bodies.c: the step's end from its start s0 and the accelerations at its
+ * midpoint (c->acc, c->zdd, at the attitude c->R, c->trig), s holding the
+ * midpoint state: the velocities and positions of t + h into s. */
+void vd_bodies_end(vd_vehicle_state *s, const vd_vehicle_state *s0, vd_step_ctx *c, double h);
 
 /* bodies.c: the model's cached R = Rz(psi) Ry(theta) Rx(phi) (body ->
  * inertial) and sin/cos of roll, pitch, recomputed for its attitude. */

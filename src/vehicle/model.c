@@ -12,10 +12,11 @@
  * 1) puts the kinematic roll centre at h_rc: a lateral tire force then also
  * pushes on the carrier (jacking).
  *
- * Integration: semi-implicit (symplectic) Euler: velocities from the forces
- * at the current positions, then positions from the new velocities; stiff
- * tire/wheel/brake/engine states linearly implicit. The stages and what
- * each owns: internal.h. */
+ * Integration: the explicit midpoint rule, second order (vd_model_step;
+ * docs/model.md#integration): the stages run once per step, at the state
+ * of t + h/2; the stiff tire/wheel/brake/engine states are solved linearly
+ * implicitly over the first half step and extrapolated to the end. The
+ * stages and what each owns: internal.h. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -158,18 +159,20 @@ vd_status vd_model_check_step(const vd_model *m, double dt, vd_error *err)
         double k = p->tire[a].cz + sp->spring_rate + sp->bump_stop_rate +
                    2.0 * sp->anti_roll_bar / (t * t);
         double w = sqrt(k / sp->unsprung_mass);
-        /* the carrier's damping (damper + tire) is explicit too: a step of
-         * dt c/m above 2 overshoots and grows; 1 keeps the margin the
-         * stiffness check keeps (this sedan: 0.09) */
+        /* the carrier's damping (damper + tire) is explicit too: the
+         * midpoint step with its velocity predicted from the last step's
+         * acceleration has a spectral radius above 1 from dt c/m ~ 1 on
+         * (0.75 with dt omega = 1); 1/2 keeps it below 1 for dt omega up
+         * to 1.2 (docs/model.md#integration; this sedan: 0.09 at 1 ms) */
         double c = fmax(sp->damper_bump, sp->damper_rebound) + p->tire[a].dz;
         double dcm = dt * c / sp->unsprung_mass;
-        if (dcm > 1.0)
+        if (dcm > 0.5)
             return vd_error_set(err, VD_ERR_DIVERGED, NULL, 0, 0,
                                 "t=0 s: suspension: the %s carrier's damping (damper + tire, "
                                 "%.4g N*s/m on %.4g kg) is unstable at dt = %.4g ms (dt*c/m = "
-                                "%.2f > 1); it needs dt <= %.3g ms",
+                                "%.2f > 0.5); it needs dt <= %.3g ms",
                                 a ? "rear" : "front", c, sp->unsprung_mass, dt * 1e3, dcm,
-                                1e3 * sp->unsprung_mass / c);
+                                0.5e3 * sp->unsprung_mass / c);
         if (dt * w > 1.0)
             return vd_error_set(err, VD_ERR_DIVERGED, NULL, 0, 0,
                                 "t=0 s: suspension: the %s wheel-hop mode (%.0f Hz, tire + spring + "
@@ -227,6 +230,141 @@ VD_OUT_OF_LINE void vd_model_cg(const vd_model *m, double out[3])
             return vd_stage_fail(m, in, &c, (K), err);       \
     } while (0)
 
+void vd_model_forget(vd_model *m)
+{
+    memset(m->acc_mid, 0, sizeof m->acc_mid);
+    memset(m->zdd_mid, 0, sizeof m->zdd_mid);
+    memset(m->spin_rate, 0, sizeof m->spin_rate);
+    m->have_mid = 0;
+}
+
+/* ---- the midpoint step ---------------------------------------------------------
+ * A step of h from the state s0 of t:
+ *  1. the chassis and carriers to t + h/2 (vd_bodies_mid_pose): the pose
+ *     half a step at s0's velocities, the velocities half a step at the
+ *     last step's midpoint accelerations;
+ *  2. the stages there, with the step c.h = h/2: every state a stage
+ *     advances (rack, brake pressures, engine speed, wheel spins, tread
+ *     deflections) it advances linearly implicitly from s0 to the
+ *     midpoint, and its forces are those of the midpoint;
+ *  3. the accelerations at the midpoint carried over the whole step
+ *     (vd_bodies_end: velocities, then positions by the midpoint rule),
+ *     and the advanced states extrapolated to the end, x(t + h) =
+ *     2 x(t + h/2) - x(t) (lags_at_end, vd_wheels_end): the trapezoidal
+ *     rule for the linear lags, with the input at the midpoint;
+ *  4. the outputs (forces, slips, accelerations) are the midpoint's,
+ *     extrapolated to the step's end from the last step's midpoint
+ *     (outputs_at_end), so that the trace, the sensors and the KPIs see
+ *     the state of t + h.
+ * What the stages take from the step before (the kingpin moment, the K&C
+ * compliances: the tire forces) is extrapolated to the midpoint
+ * (forces_at_mid), and the powertrain is evaluated at the spins and the
+ * engine speed predicted for the midpoint (c.spin_mid): every term then
+ * has an error of O(h^2) at the midpoint, and the step is second order.
+ * One evaluation of the stages per step, as before. */
+
+/* The tire forces of the step before at this step's midpoint, for the
+ * stages that read them from out (steering.c, kinematics.c): out holds
+ * them at the last step's end, F(t), extrapolated from its midpoint F(t -
+ * h/2); half a step further is 2 F(t) - F(t - h/2). */
+static void forces_at_mid(const vd_model *m, vd_vehicle_out *out)
+{
+    if (!m->have_mid)
+        return;
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        out->w[i].fy = 2.0 * out->w[i].fy - m->out_mid.w[i].fy;
+        out->w[i].mz = 2.0 * out->w[i].mz - m->out_mid.w[i].mz;
+    }
+}
+
+/* x(t + h) from x(t) and x(t + h/2) */
+static double at_end(double x0, double xm)
+{
+    return 2.0 * xm - x0;
+}
+
+/* The lagged states the stages advanced to the midpoint (steering,
+ * brakes, powertrain), at the step's end; the spin rates remembered. */
+static void lags_at_end(vd_model *m, const vd_vehicle_state *s0, double h)
+{
+    vd_vehicle_state *s = &m->s;
+    s->rack_angle = at_end(s0->rack_angle, s->rack_angle);
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        double pb = at_end(s0->w[i].p_brake, s->w[i].p_brake);
+        s->w[i].p_brake = pb > 0.0 ? pb : 0.0; /* a dump to 0 within the step */
+        m->spin_rate[i] = (s->w[i].omega - s0->w[i].omega) / h;
+    }
+    double we = at_end(s0->engine_speed, s->engine_speed);
+    s->engine_speed = we > 0.0 ? we : 0.0;
+    m->spin_rate[VD_NWHEEL] = (s->engine_speed - s0->engine_speed) / h;
+    /* a shift at the midpoint starts its timer there; else a whole step */
+    if (s->gear == s0->gear)
+        s->shift_timer = s0->shift_timer + h;
+}
+
+/* x at the step's end from the midpoint's (in *x) and the last step's
+ * midpoint's (*x_mid, then this step's midpoint value for the next). */
+static inline void out_at_end(double *x, double *x_mid, int have)
+{
+    double m = *x;
+    if (have)
+        *x = m + 0.5 * (m - *x_mid);
+    *x_mid = m;
+}
+
+/* The outputs at the step's end: the midpoint's (what the stages wrote)
+ * extrapolated by half a step with the last step's midpoint, which
+ * m->out_mid holds (and then this step's, for the next). The flags
+ * (locked, tire_range) and the contact's road values stay the midpoint's,
+ * and so do the torques the inputs set (engine, drive and brake torque: a
+ * pedal's jump within the step would be extrapolated past both sides). */
+static void outputs_at_end(vd_model *m, vd_vehicle_out *out)
+{
+    vd_vehicle_out *o = &m->out_mid;
+    int have = m->have_mid;
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        vd_wheel_out *w = &out->w[i], *wm = &o->w[i];
+        int held = w->locked || wm->locked;
+        out_at_end(&w->fx, &wm->fx, have);
+        out_at_end(&w->fy, &wm->fy, have);
+        out_at_end(&w->fz, &wm->fz, have);
+        if (w->fz < 0.0)
+            w->fz = 0.0; /* a wheel lifting within the step: no pull */
+        out_at_end(&w->mz, &wm->mz, have);
+        /* a held wheel's slip is the midpoint's, and no slip is
+         * extrapolated past the +-1 of a wheel that stops or spins */
+        double sm = w->slip;
+        out_at_end(&w->slip, &wm->slip, have && !held);
+        w->slip = vd_clamp(w->slip, fmin(-1.0, sm), fmax(1.0, sm));
+        out_at_end(&w->vx, &wm->vx, have);
+        out_at_end(&w->vy, &wm->vy, have);
+        out_at_end(&w->steer_tan, &wm->steer_tan, have);
+        out_at_end(&w->tilt, &wm->tilt, have);
+        out_at_end(&w->camber, &wm->camber, have);
+        out_at_end(&w->kc_steer, &wm->kc_steer, have);
+        for (int k = 0; k < 3; k++)
+            out_at_end(&w->contact[k], &wm->contact[k], have);
+        wm->locked = w->locked;
+    }
+    for (int k = 0; k < 3; k++)
+        out_at_end(&out->acc_body[k], &o->acc_body[k], have);
+    out_at_end(&out->turbine_speed, &o->turbine_speed, have);
+    out_at_end(&out->stw_torque, &o->stw_torque, have);
+    out_at_end(&out->total_fz, &o->total_fz, have);
+    m->have_mid = 1;
+}
+
+/* The spins and the engine speed the powertrain is evaluated at: the
+ * midpoint's, predicted from the last step's rates. */
+static void predict_spins(const vd_model *m, double h, vd_step_ctx *c)
+{
+    const vd_vehicle_state *s = &m->s;
+    for (int i = 0; i < VD_NWHEEL; i++)
+        c->spin_mid[i] = s->w[i].omega + 0.5 * h * m->spin_rate[i];
+    c->spin_mid[VD_NWHEEL] = s->engine_speed + 0.5 * h * m->spin_rate[VD_NWHEEL];
+    c->spin_pred = 1;
+}
+
 vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_error *err)
 {
     const vd_vehicle_params *p = m->p;
@@ -235,13 +373,21 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
     vd_vehicle_out *out = &m->out;
     if (m->sw.inject_nan_stage != m->stage_bias_for)
         vd_stage_arm(m);
+    const vd_vehicle_state s0 = *s;
     vd_step_ctx c;
-    c.h = h;
+    c.h = 0.5 * h; /* the stages: from the start to the midpoint */
     c.t0 = s->t;
+    c.t1 = s->t + h;
+    c.s0 = &s0;
     c.damping = !m->sw.no_damping;
     c.no_tire_forces = m->sw.no_tire_forces;
     c.env = in->env;
+    predict_spins(m, h, &c);
+    double R0[3][3], trig0[4];
+    vd_model_rotation(m, R0, trig0);
+    vd_bodies_mid_pose(s, R0, trig0, m->acc_mid, m->zdd_mid, h);
     vd_model_rotation(m, c.R, c.trig);
+    forces_at_mid(m, out);
 
     vd_steering_stage(p, g, s, in, &c, out);
     vd_kc_stage(p, g, s, m->kc_hint, &c, out);
@@ -258,8 +404,19 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
     STAGE_DONE(VD_STAGE_SUSPENSION);
     vd_aero_stage(&p->aero, g, s, &c);
     STAGE_DONE(VD_STAGE_AERO);
-    if (vd_bodies_stage(p, g, &m->mc, s, in, &c, out) != 0)
+    if (vd_bodies_accel(p, g, &m->mc, s, in, &c, out) != 0)
         return vd_diverged(err, c.t0, VD_STAGE_BODIES, "mass matrix not positive definite");
+
+    vd_bodies_end(s, &s0, &c, h);
+    vd_wheels_end(s, &s0, &c, out);
+    lags_at_end(m, &s0, h);
+    memcpy(m->acc_mid, c.acc, sizeof m->acc_mid);
+    memcpy(m->zdd_mid, c.zdd, sizeof m->zdd_mid);
+    s->t = s0.t + h;
+    out->total_fz = c.fz[0] + c.fz[1] + c.fz[2] + c.fz[3];
+    outputs_at_end(m, out);
+    out->speed = sqrt(s->vel[0] * s->vel[0] + s->vel[1] * s->vel[1]);
+    out->sideslip = out->speed > 0.5 ? vd_atan2(s->vel[1], s->vel[0]) : 0.0;
     STAGE_DONE(VD_STAGE_BODIES);
     return VD_OK;
 }

@@ -9,11 +9,11 @@
 /* Idle governor gain [N m per rad/s below idle]. */
 #define IDLE_GAIN 5.0
 
-static double turbine_speed(const vd_model_geom *g, const vd_vehicle_state *s, double ratio)
+static double turbine_speed(const vd_model_geom *g, const double omega[VD_NWHEEL], double ratio)
 {
     double w = 0.0;
     for (int i = 0; i < VD_NWHEEL; i++)
-        w += g->drive_share[i] * s->w[i].omega;
+        w += g->drive_share[i] * omega[i];
     return w * ratio;
 }
 
@@ -86,14 +86,13 @@ static double engine_torque(const vd_engine_params *e, double we, double throttl
     return t;
 }
 
-void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g,
-                        const vd_vehicle_state *s, double throttle, int neutral, vd_drive *d,
-                        int hint[4])
+void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g, int gear,
+                        const double omega[VD_NWHEEL], double we, double throttle, int neutral,
+                        vd_drive *d, int hint[4])
 {
     const vd_gearbox_params *gb = &p->gearbox;
-    double ratio = s->gear > 0 && !neutral ? gb->ratios[s->gear - 1] * gb->final_drive : 0.0;
-    double wt = turbine_speed(g, s, ratio);
-    double we = s->engine_speed;
+    double ratio = gear > 0 && !neutral ? gb->ratios[gear - 1] * gb->final_drive : 0.0;
+    double wt = turbine_speed(g, omega, ratio);
     double tp, tt;
     d->ratio = ratio;
     d->turbine_speed = wt;
@@ -114,13 +113,18 @@ void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g,
 }
 
 void vd_powertrain_advance(const vd_powertrain_params *p, const vd_model_geom *g,
-                           vd_vehicle_state *s, const vd_drive *d, double throttle, double h)
+                           vd_vehicle_state *s, const vd_drive *d, double throttle,
+                           double we_eval, double h)
 {
     (void)g;
     const vd_engine_params *e = &p->engine;
-    /* semi-implicit in the converter's pump load */
-    double jeff = e->inertia + h * (d->dpump_dwe > 0.0 ? d->dpump_dwe : 0.0);
-    s->engine_speed += h * (d->engine_torque - d->pump_torque) / jeff;
+    /* semi-implicit in the converter's pump load, linearised about the
+     * engine speed the torques were evaluated at (we_eval: the midpoint's
+     * prediction): J (w+ - w) = h (Te - Tp - k (w+ - we_eval)), k = dTp/dwe */
+    double k = d->dpump_dwe > 0.0 ? d->dpump_dwe : 0.0;
+    double jeff = e->inertia + h * k;
+    s->engine_speed +=
+        h * (d->engine_torque - d->pump_torque + k * (we_eval - s->engine_speed)) / jeff;
     if (s->engine_speed < 0.0)
         s->engine_speed = 0.0;
 
@@ -168,7 +172,14 @@ void vd_powertrain_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_
                          vd_vehicle_out *out)
 {
     vd_drive *dr = &c->dr;
-    vd_powertrain_eval(&p->powertrain, g, s, in->throttle, in->neutral, dr, hint);
+    /* at the spins and the engine speed of the step's midpoint (model.c),
+     * else (the equilibrium's vanishing step) at the state's */
+    double omega[VD_NWHEEL];
+    for (int i = 0; i < VD_NWHEEL; i++)
+        omega[i] = c->spin_pred ? c->spin_mid[i] : s->w[i].omega;
+    double we = c->spin_pred ? c->spin_mid[VD_NWHEEL] : s->engine_speed;
+    vd_powertrain_eval(&p->powertrain, g, s->gear, omega, we, in->throttle, in->neutral, dr,
+                       hint);
     /* a controller's engine torque reduction (TCS, ESC: controller.h) takes
      * that share of the engine's driving torque away, as the engine control
      * unit does by ignition retard and fuel cut; the drag torque (negative)
@@ -186,5 +197,5 @@ void vd_powertrain_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_
         kd_common = 0.0;
     c->kd_common = kd_common;
     /* the engine and gearbox states need nothing the later stages compute */
-    vd_powertrain_advance(&p->powertrain, g, s, dr, in->throttle, c->h);
+    vd_powertrain_advance(&p->powertrain, g, s, dr, in->throttle, we, c->h);
 }

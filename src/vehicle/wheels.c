@@ -304,6 +304,18 @@ void vd_wheels_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_vehi
         else
             free_setup(a[i].iw, a[i].tdrive, a[i].tb, c->h, &s->w[i], &y[i]);
     }
+    /* the shaft torque c->dr was evaluated at the predicted spins
+     * c->spin_mid (powertrain.c): its slope kd_common acts from there,
+     * T = T(u_m) + kd (u+ - u_m), while the solve's term (wheel_spins)
+     * reads from the start u: the difference kd (u_m - u) goes to the
+     * right-hand sides */
+    if (c->spin_pred && c->kd_common != 0.0) {
+        double du = 0.0;
+        for (int i = 0; i < VD_NWHEEL; i++)
+            du += g->drive_share[i] * (c->spin_mid[i] - om0[i]);
+        for (int i = 0; i < VD_NWHEEL; i++)
+            y[i].R -= g->drive_share[i] * c->h * c->kd_common * du;
+    }
     double G = c->dr.ratio;
     wheel_spins(g->drive_share,
                 G * G * p->powertrain.converter.turbine_inertia - c->h * c->kd_common, y, om0,
@@ -324,5 +336,24 @@ void vd_wheels_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_vehi
             rolling_finish(&a[i], &tf[i], c->h, &y[i], om[i], w, wo, &c->fxd[i], &c->fyd[i]);
         else
             free_finish(c->fz[i], w, wo, &c->fxd[i], &c->fyd[i]);
+    }
+}
+
+void vd_wheels_end(vd_vehicle_state *s, const vd_vehicle_state *s0, const vd_step_ctx *c,
+                   const vd_vehicle_out *out)
+{
+    for (int i = 0; i < VD_NWHEEL; i++) {
+        vd_wheel_state *w = &s->w[i];
+        const vd_wheel_state *w0 = &s0->w[i];
+        if (!c->no_tire_forces && c->fz[i] > 0.0) {
+            w->xe = 2.0 * w->xe - w0->xe;
+            w->ye = 2.0 * w->ye - w0->ye;
+        } /* else in the air: relaxed at once (free_finish), at the end too */
+        double om = 2.0 * w->omega - w0->omega;
+        /* the brake is Coulomb friction: a wheel it held at the midpoint
+         * is held at the end, and one it stops within the step stops at 0 */
+        if (out->w[i].brake_torque > 0.0 && (w->omega == 0.0 || om * w0->omega < 0.0))
+            om = 0.0;
+        w->omega = om;
     }
 }

@@ -1,7 +1,12 @@
 #!/usr/bin/env python3
 """vdtest -- two binaries side by side (docs/performance.md, "Side by side").
 
-    python3 tests/bench/pairs.py [-n PAIRS] OLD NEW SCENARIO [vdtest run options...]
+    python3 tests/bench/pairs.py [-n PAIRS] [--new-args "OPTIONS"] OLD NEW SCENARIO
+                                 [vdtest run options...]
+
+--new-args: options for NEW's runs only (split at blanks), as `--dt 2.5ms`
+to set a step against OLD's at its own: the speed at equal accuracy, which
+`make accuracy` decides.
 
 Runs OLD and NEW alternately on the same scenario PAIRS times (default 9),
 each a whole process, and prints per binary the medians of the summary's
@@ -33,26 +38,32 @@ def one(binary, args, out):
 
 
 def main(argv):
-    pairs = 9
-    if argv[:1] == ["-n"]:
-        pairs, argv = int(argv[1]), argv[2:]
+    pairs, extra = 9, []
+    while argv[:1] in (["-n"], ["--new-args"]):
+        if argv[0] == "-n":
+            pairs = int(argv[1])
+        else:
+            extra = argv[1].split()
+        argv = argv[2:]
     if len(argv) < 3:
-        sys.exit("usage: python3 tests/bench/pairs.py [-n PAIRS] OLD NEW SCENARIO [run options...]")
+        sys.exit("usage: python3 tests/bench/pairs.py [-n PAIRS] [--new-args \"OPTIONS\"] OLD NEW "
+                 "SCENARIO [run options...]")
     bins, args = {"old": argv[0], "new": argv[1]}, argv[2:]
+    run_args = {"old": args, "new": args + extra}
     rows = {"old": [], "new": []}
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(pairs):
             for who in ("old", "new"):
-                rows[who].append(one(bins[who], args, os.path.join(tmp, who)))
+                rows[who].append(one(bins[who], run_args[who], os.path.join(tmp, who)))
     med = {}
     for who in ("old", "new"):
         r = rows[who]
         med[who] = (statistics.median(x[0] for x in r), statistics.median(x[1] for x in r))
         sim = r[0][2]
-        print("%-3s %s: %d runs of %.2f s simulated; median cpu_time_s %.2f ms (%.0fx real "
+        print("%-3s %s%s: %d runs of %.2f s simulated; median cpu_time_s %.2f ms (%.0fx real "
               "time), median process user+sys %.2f ms" %
-              (who, bins[who], len(r), sim, med[who][0] * 1e3, sim / med[who][0],
-               med[who][1] * 1e3))
+              (who, bins[who], " " + " ".join(extra) if who == "new" and extra else "", len(r),
+               sim, med[who][0] * 1e3, sim / med[who][0], med[who][1] * 1e3))
     print("new over old, simulated seconds per CPU second: loop %.3fx, whole process %.3fx" %
           (med["old"][0] / med["new"][0], med["old"][1] / med["new"][1]))
 

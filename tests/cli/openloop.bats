@@ -39,13 +39,15 @@ print(",".join("[%.5f,%.6f]" % (i * 1.5e-4, 0.0872665 * math.sin(2 * math.pi * i
     scenario s.yaml "steering: [$pts]"
     run --separate-stderr "$VDTEST" run s.yaml -o o
     [ "$status" -le 1 ]
-    # the row at t holds the input of the step that ended there (from t - 1 ms)
+    # the row at t holds the input of the step that ended there (from t - 1
+    # ms): the maneuver's law at that step's midpoint, t - 0.5 ms (the step
+    # applies its input's mean: docs/model.md#integration)
     python3 - o/trace.csv <<'EOF'
 import csv, math, sys
 rows = list(csv.reader(open(sys.argv[1])))[2:]
 worst = 0.0
 for r in rows[1:]:
-    t = float(r[0]) - 1e-3
+    t = float(r[0]) - 0.5e-3
     worst = max(worst, abs(float(r[2]) - 0.0872665 * math.sin(2 * math.pi * t)))
 print("worst", worst)
 # the column's resolution (5e-6 rad) plus the chord error of the samples (< 1e-8 rad)
@@ -100,9 +102,10 @@ PY
     python3 - o/trace.csv <<'PY'
 import csv, math, sys
 rows = [list(map(float, r)) for r in list(csv.reader(open(sys.argv[1])))[2:]]
-# the row at t holds the input of the step from t - 1 ms
+# the row at t holds the input of the step from t - 1 ms: the law at its
+# midpoint, t - 0.5 ms
 for r in rows[1:]:
-    tau = r[0] - 1e-3 - 0.5
+    tau = r[0] - 0.5e-3 - 0.5
     want = math.radians(20) * math.sin(2 * math.pi * tau) if 0 <= tau < 2 else 0.0
     assert abs(r[2] - want) < 1e-5, (r[0], r[2], want)
 # braking from 0.5 s on: the brake only

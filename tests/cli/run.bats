@@ -165,7 +165,7 @@ assert abs(ts[-1] - math.floor(end * 20.0) / 20.0) < 5e-5, (ts[-1], end)
 }
 
 @test "bad --dt, --rate, --format: exit 2, nothing written" {
-    for args in "--dt 5ms" "--dt 0.01ms" "--dt 0" "--dt fast" "--dt 3kg" \
+    for args in "--dt 6ms" "--dt 0.01ms" "--dt 0" "--dt fast" "--dt 3kg" \
                 "--rate 0" "--rate -5" "--rate 2000Hz" "--dt 0.1ms --rate 20000Hz" "--rate 300Hz" \
                 "--format xml"; do
         # shellcheck disable=SC2086
@@ -357,11 +357,11 @@ PY
 @test "damping too strong for the step: exit 3 before the run, with the step it needs" {
     run "$VDTEST" run "$SRC/scenarios/step-steer-80.yaml" --set vehicle.tires.front.dz=1e5 -o "$BATS_TEST_TMPDIR/dz"
     [ "$status" -eq 3 ]
-    # 1e5 + 3600 N*s/m on 45 kg: dt c/m = 2.3 at 1 ms; dt <= 45/103600 s = 0.434 ms
-    [[ "$output" == *"front carrier's damping"*"dt*c/m = 2.30 > 1"*"needs dt <= 0.434 ms"* ]]
+    # 1e5 + 3600 N*s/m on 45 kg: dt c/m = 2.3 at 1 ms; dt <= 0.5 * 45/103600 s = 0.217 ms
+    [[ "$output" == *"front carrier's damping"*"dt*c/m = 2.30 > 0.5"*"needs dt <= 0.217 ms"* ]]
     [ ! -e "$BATS_TEST_TMPDIR/dz/trace.csv.gz" ]
     # at the step it names, the same car runs
-    run "$VDTEST" run "$SRC/scenarios/step-steer-80.yaml" --set vehicle.tires.front.dz=1e5 --dt 0.4ms -o "$BATS_TEST_TMPDIR/dz"
+    run "$VDTEST" run "$SRC/scenarios/step-steer-80.yaml" --set vehicle.tires.front.dz=1e5 --dt 0.2ms -o "$BATS_TEST_TMPDIR/dz"
     [ "$status" -eq 0 ] || [ "$status" -eq 1 ]
 }
 

@@ -32,7 +32,9 @@ EOF
     run --separate-stderr "$VDTEST" run -o mf scenarios/braking-100-0-abs.yaml \
         --set vehicle=vehicles/sedan-1600-mf.yaml
     echo "$stderr"
-    [ "$status" -eq 0 ]
+    # a verdict (it stops in 42.08 m against the scenario's 42 m: fail, 1)
+    [ "$status" -le 1 ]
+    [ "$(json mf/summary.json 'j["verdict"]')" != error ]
     [ "$(json mf/summary.json 'j["vehicle"]')" = sedan-1600-mf ]
     [ "$(json mf/summary.json 'sorted(j["tire_ranges"])')" = "['FL', 'FR', 'RL', 'RR']" ]
     # the built-in copy of the car finds the built-in copy of its .tir

@@ -697,14 +697,14 @@ TEST(config_out_of_range)
 
     memset(&f->errs, 0, sizeof f->errs);
     write_text("car.yaml", VEH_MIN);
-    const char *sp = write_text("s.yaml", SCEN_MIN "simulation: {dt: 5 ms}\n"
+    const char *sp = write_text("s.yaml", SCEN_MIN "simulation: {dt: 10 ms}\n"
                                                    "road: {mu: 0}\n"
                                                    "max_sideslip: -1 deg\n");
     st = vd_config_load(sp, NULL, 0, &f->sc, &f->veh, &f->errs);
     CHECK(st == VD_ERR_INPUT);
     EXPECT_ERR(
         f->errs, sp, 8, 18,
-        "simulation.dt: must be <= 0.002 s (got 5 ms = 0.005 s); allowed: [2e-05, 0.002] s");
+        "simulation.dt: must be <= 0.005 s (got 10 ms = 0.01 s); allowed: [2e-05, 0.005] s");
     EXPECT_ERR(f->errs, sp, 9, 12, "road.mu: must be > 0 (got 0)");
     EXPECT_ERR(f->errs, sp, 10, 15, "max_sideslip: must be > 0 rad");
     fx_free(f);

@@ -24,7 +24,8 @@ static vd_status setup(double v0, vd_error *err)
 }
 
 /* wheel hop: omega = sqrt((cz + k_spring + k_bump + 2 c_arb / t^2) / m_u);
- * symplectic Euler needs dt * omega < 2, accuracy asks for < 1 */
+ * the midpoint step's explicit part is neutral up to dt * omega ~ 1.8,
+ * accuracy (and the damping with it) asks for < 1 */
 TEST(model_step_size_check)
 {
     vd_error err;

@@ -32,7 +32,8 @@ typedef struct drv_rec {
     double u[DRV_NMAX];    /* forward speed [m/s] */
     double stw[DRV_NMAX];  /* steering-wheel command sent to the model [rad] */
     double thr[DRV_NMAX], brk[DRV_NMAX];
-    double stw_int[DRV_NMAX]; /* the driver's command before the delay line [rad] */
+    double stw_int[DRV_NMAX]; /* the driver's command before the delay line (the rate
+                               * limiter's mean over the step) [rad] */
 } drv_rec;
 
 /* A set-point offset that steps from 0 to r_step at t_step (dr = ddr = 0). */
@@ -88,7 +89,7 @@ static int drv_run(const vd_vehicle_params *p, const vd_road *road, const vd_dri
         rec->stw[k] = in.stw_angle;
         rec->thr[k] = in.throttle;
         rec->brk[k] = in.brake_pedal;
-        rec->stw_int[k] = ds.stw;
+        rec->stw_int[k] = ds.stw_mean;
         rec->n = k + 1;
         if (vd_model_step(&m, &in, DRV_DT, &err) != VD_OK) {
             vd_test_fail(__FILE__, __LINE__, "vd_model_step at t = %.3f s: %s", t, err.msg);
@@ -602,18 +603,21 @@ TEST(valid_driver_limits)
     CHECK_MSG(best_L == n_delay && best == 0.0,
               "commands lag by %d steps (%.3f s), the delay is %d steps (%.3f s)", best_L,
               best_L * DRV_DT, n_delay, delay);
-    /* against the run without delay: ramp onset and the ramp itself */
+    /* against the run without delay: ramp onset and the ramp itself (a
+     * step applies the limiter's mean over it: the ramp's first step moves
+     * the command by dmax / 2, the onset is the first step beyond a
+     * quarter) */
     int k0 = (int)lround(t_step / DRV_DT), on0 = -1, on1 = -1;
     for (int k = k0; k < r0.n && on0 < 0; k++)
-        if (fabs(r0.stw[k] - r0.stw[k0 - 1]) > 0.5 * dmax)
+        if (fabs(r0.stw[k] - r0.stw[k0 - 1]) > 0.25 * dmax)
             on0 = k;
     for (int k = k0; k < r1.n && on1 < 0; k++)
-        if (fabs(r1.stw[k] - r1.stw[k0 - 1]) > 0.5 * dmax)
+        if (fabs(r1.stw[k] - r1.stw[k0 - 1]) > 0.25 * dmax)
             on1 = k;
     double ramp = 0.0;
     int nr = 0;
     if (on0 >= 0 && on1 >= 0)
-        for (int k = on0; k < on0 + n_delay && k + (on1 - on0) < r1.n; k++) {
+        for (int k = on0 + 1; k < on0 + n_delay && k + (on1 - on0) < r1.n; k++) {
             if (fabs(r0.stw[k] - r0.stw[k - 1]) < dmax * (1.0 - 1e-9))
                 break; /* the run without delay has left the limit */
             ramp = fmax(ramp, fabs((r1.stw[k + on1 - on0] - r1.stw[on1 - 1]) -

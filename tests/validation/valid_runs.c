@@ -61,8 +61,9 @@ static double kpi_floor(const char *name)
 
 /* valid_convergence
  *
- * Numerics: the loop is semi-implicit Euler at a fixed step; its error is
- * O(h). Halving the step from 1 ms to 0.5 ms must change every KPI of the
+ * Numerics: the loop is the explicit midpoint step at a fixed step; its
+ * error is O(h^2) where no event quantises it (valid_second_order below).
+ * Halving the step from 1 ms to 0.5 ms must change every KPI of the
  * braking (ABS and locked), acceleration, step-steer and steady-circle
  * scenarios by less than 1 % (issue; DESIGN: "halving the step changes the
  * KPIs of the ISO scenarios by less than 1 %"), i.e. the default 1 ms is in
@@ -123,6 +124,62 @@ TEST(valid_convergence)
                            conv_scenarios[s], valid_vehicle_names[k], worst_name, 100.0 * worst,
                            line);
         }
+    }
+}
+
+/* valid_second_order
+ *
+ * The step is the explicit midpoint rule (docs/model.md#integration):
+ * second order, where no event (a shift, a controller's threshold)
+ * quantises the result. On the open-loop step steer (ISO 7401, no
+ * controller in the loop) the transient peaks of yaw rate, sideslip,
+ * lateral acceleration and roll are run at 5, 2.5 and 1.25 ms against a
+ * 0.05 ms reference: their errors must fall by at least 2.7 per halving
+ * of the step (order >= 1.43; a first-order scheme halves them, 2.0, as
+ * the semi-implicit Euler step it replaced did: 31 / 15 / 7.1 times the
+ * overshoot's tolerance at 2 / 1 / 0.5 ms). The reference's own error is
+ * (0.05 / 1.25)^2 = 0.16 % of the 1.25 ms run's at second order, and the
+ * errors are far above rounding (>= 1e-6 relative at 1.25 ms, asserted). */
+TEST(valid_second_order)
+{
+    static const char *const kpi[] = {"max_yaw_rate_dps", "max_sideslip_deg", "max_ay_mps2",
+                                      "max_roll_deg"};
+    static const double dts[] = {5e-3, 2.5e-3, 1.25e-3, 0.05e-3};
+    static vd_vehicle_params p;
+    static vd_scenario sc;
+    if (valid_scenario("step-steer-80", 0, &sc, &p) != 0) {
+        CHECK_MSG(0, "step-steer-80 / sedan-1600: cannot load");
+        return;
+    }
+    double v[4][4];
+    for (int j = 0; j < 4; j++) {
+        static vd_result r;
+        vd_error err;
+        vd_run_options o;
+        memset(&o, 0, sizeof o);
+        o.dt = dts[j];
+        if (vd_run(&sc, &p, &o, &r, &err) != VD_OK) {
+            CHECK_MSG(0, "step-steer-80 at %g ms: %s", dts[j] * 1e3, err.msg);
+            return;
+        }
+        for (int q = 0; q < 4; q++) {
+            v[j][q] = NAN;
+            for (int i = 0; i < r.n_kpis; i++)
+                if (strcmp(r.kpis[i].name, kpi[q]) == 0)
+                    v[j][q] = r.kpis[i].value;
+        }
+    }
+    for (int q = 0; q < 4; q++) {
+        double e5 = fabs(v[0][q] - v[3][q]), e25 = fabs(v[1][q] - v[3][q]);
+        double e125 = fabs(v[2][q] - v[3][q]);
+        vd_test_report("%s: %.7g at 0.05 ms; errors %.3g, %.3g, %.3g at 5, 2.5, 1.25 ms: "
+                       "ratios %.2f, %.2f (order %.2f, %.2f)",
+                       kpi[q], v[3][q], e5, e25, e125, e5 / e25, e25 / e125, log2(e5 / e25),
+                       log2(e25 / e125));
+        CHECK_MSG(e125 >= 1e-6 * fabs(v[3][q]), "%s: error %.3g at 1.25 ms is at rounding",
+                  kpi[q], e125);
+        CHECK_MSG(e5 >= 2.7 * e25 && e25 >= 2.7 * e125,
+                  "%s: errors %.3g, %.3g, %.3g: not second order", kpi[q], e5, e25, e125);
     }
 }
 

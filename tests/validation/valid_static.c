@@ -572,9 +572,10 @@ static void steep_rc_tables(vd_vehicle_params *p)
  *
  * Definition of drift: E(t) = vd_model_energy(); E_s = energy of the
  * static equilibrium (the state vd_model_init builds, before the
- * displacement); the excitation energy E_x = E(0) - E_s. Semi-implicit
- * (symplectic) Euler does not conserve E exactly but keeps it within a
- * bounded O(h) oscillation, so the drift is the change of the running mean
+ * displacement); the excitation energy E_x = E(0) - E_s. The midpoint
+ * step does not conserve E exactly (its explicit part is neutral for an
+ * undamped oscillator up to dt omega ~ 1.8, docs/model.md#integration, but
+ * E oscillates within the step), so the drift is the change of the running mean
  * over one bounce period T_b (linear estimate) between the first and the
  * last period of the 5 s run:
  *     drift = |mean(E over [5 s - T_b, 5 s]) - mean(E over [0, T_b])| / E_x.
@@ -787,8 +788,8 @@ TEST(valid_start_on_grade)
  * rotation of V keeps |V|.
  * Tolerance 0.05 % of the kinetic energy over 10 s at 1 ms (the issue).
  * Drift = the change of the 1 s running mean between the first and the last
- * second (the bounded O(h) oscillation of symplectic Euler in the undamped
- * suspension modes averages out over many of their periods). */
+ * second (the bounded oscillation of E within the undamped suspension
+ * modes averages out over many of their periods). */
 TEST(valid_energy_at_speed)
 {
     for (int k = 0; k < VALID_NVEH; k++) {
