@@ -5,7 +5,7 @@
 #                   ci-matrix: repro (-O0/-O2), asan, clang, valgrind
 #   make asan       the same under AddressSanitizer + UBSan (build/asan/)
 #   make bench      real-time factor of the full model (see README)
-#   make accuracy   every scenario's KPIs and traces at 2, 1, 0.5, 0.25 ms against
+#   make accuracy   every scenario's KPIs and traces at 5, 2.5, 2, 1, 0.5, 0.25 ms against
 #                   a 0.05 ms reference (docs/performance.md, "Accuracy per step")
 #   make demo       run the embedded default scenario
 #   make install    bin/vdtest, the man page, plots, examples, docs under PREFIX
@@ -265,16 +265,22 @@ bench: $(BUILD)/vdtest
 # a 100 Hz gzip trace) on the ISO slalom and the DLC, this build against
 # another binary, alternated, medians of 9 pairs (tests/bench/pairs.py):
 #   make bench-pairs BASE=/path/to/an/older/vdtest
+# PAIRS_VEHICLE= (empty) runs the scenarios' own cars instead, and
+# NEW_ARGS= options for this build's runs only, as "--dt 5ms" for the speed
+# at the step that keeps the older binary's 1 ms accuracy (make accuracy):
+#   make bench-pairs BASE=... PAIRS_VEHICLE= NEW_ARGS="--dt 5ms"
+PAIRS_VEHICLE ?= $(CURDIR)/vehicles/sedan-1600-esc.yaml
 .PHONY: bench-pairs
 bench-pairs: $(BUILD)/vdtest
 	@test -n "$(BASE)" || { echo "make bench-pairs BASE=/path/to/old/vdtest" >&2; exit 2; }
 	for s in iso-slalom-55 iso3888-1-dlc-80; do \
-	    python3 tests/bench/pairs.py $(BASE) $(BUILD)/vdtest scenarios/$$s.yaml \
-	        --set vehicle=$(CURDIR)/vehicles/sedan-1600-esc.yaml || exit 1; \
+	    python3 tests/bench/pairs.py $(if $(NEW_ARGS),--new-args "$(NEW_ARGS)") \
+	        $(BASE) $(BUILD)/vdtest scenarios/$$s.yaml \
+	        $(if $(PAIRS_VEHICLE),--set vehicle=$(PAIRS_VEHICLE)) || exit 1; \
 	done
 
 # The accuracy study (issue 15): every shipped scenario, and the default model
-# (the ISO slalom and DLC with vehicles/sedan-1600-esc.yaml), at 2, 1, 0.5 and
+# (the ISO slalom and DLC with vehicles/sedan-1600-esc.yaml), at 5, 2.5, 2, 1, 0.5 and
 # 0.25 ms against a 0.05 ms reference, two runs at a time; the tables go into
 # docs/performance.md ("Accuracy per step"), every number into build/accuracy/.
 # ACCURACY_ARGS: more options, e.g. ACCURACY_ARGS='--skip "*endurance*"'.

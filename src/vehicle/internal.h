@@ -105,8 +105,7 @@ void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g, i
                         vd_drive *d, int hint[4]);
 /* Engine speed update (semi-implicit) and gear shifting. */
 void vd_powertrain_advance(const vd_powertrain_params *p, const vd_model_geom *g,
-                           vd_vehicle_state *s, const vd_drive *d, double throttle,
-                           double we_eval, double h);
+                           vd_vehicle_state *s, const vd_drive *d, double throttle, double h);
 /* Pump capacity 1/K^2 vs speed ratio from the K-factor points. */
 void vd_converter_capacity(const vd_converter_params *c, vd_curve *cap);
 /* Gear for a turbine speed when starting a run at speed. */

@@ -113,18 +113,17 @@ void vd_powertrain_eval(const vd_powertrain_params *p, const vd_model_geom *g, i
 }
 
 void vd_powertrain_advance(const vd_powertrain_params *p, const vd_model_geom *g,
-                           vd_vehicle_state *s, const vd_drive *d, double throttle,
-                           double we_eval, double h)
+                           vd_vehicle_state *s, const vd_drive *d, double throttle, double h)
 {
     (void)g;
     const vd_engine_params *e = &p->engine;
-    /* semi-implicit in the converter's pump load, linearised about the
-     * engine speed the torques were evaluated at (we_eval: the midpoint's
-     * prediction): J (w+ - w) = h (Te - Tp - k (w+ - we_eval)), k = dTp/dwe */
-    double k = d->dpump_dwe > 0.0 ? d->dpump_dwe : 0.0;
-    double jeff = e->inertia + h * k;
-    s->engine_speed +=
-        h * (d->engine_torque - d->pump_torque + k * (we_eval - s->engine_speed)) / jeff;
+    /* semi-implicit in the converter's pump load (the torques are the
+     * midpoint's, model.c; taking the pump's slope about the predicted
+     * midpoint speed instead, as the wheel solve takes the shaft's, was
+     * measured worse: the launch's t_0_60_kmh_s 6.7 against 0.7 ms off at
+     * 2.5 ms, the prediction across a shift being off) */
+    double jeff = e->inertia + h * (d->dpump_dwe > 0.0 ? d->dpump_dwe : 0.0);
+    s->engine_speed += h * (d->engine_torque - d->pump_torque) / jeff;
     if (s->engine_speed < 0.0)
         s->engine_speed = 0.0;
 
@@ -197,5 +196,5 @@ void vd_powertrain_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_
         kd_common = 0.0;
     c->kd_common = kd_common;
     /* the engine and gearbox states need nothing the later stages compute */
-    vd_powertrain_advance(&p->powertrain, g, s, dr, in->throttle, we, c->h);
+    vd_powertrain_advance(&p->powertrain, g, s, dr, in->throttle, c->h);
 }

@@ -4,7 +4,7 @@ reference run at a fine step (issue 15; docs/performance.md "Accuracy per
 step").
 
 usage: accuracy.py [--vdtest BIN] [--args "..."]
-                   [--ref-args "..."] [--steps 2,1,0.5,0.25] [--ref 0.05]
+                   [--ref-args "..."] [--steps 5,2.5,2,1,0.5,0.25] [--ref 0.05]
                    [--ref-check 0.025] [--jobs 2] [--only PATTERNS]
                    [--skip PATTERNS] [--out FILE.md] [--work DIR] [--no-diag]
                    [--ref-vdtest BIN] [--reuse]
@@ -730,8 +730,8 @@ def parse_args(argv):
                    help="options added to every step run (not the reference's), e.g. "
                         "\"--set simulation.X=Y\"")
     p.add_argument("--ref-args", default="", help="arguments added to the reference runs")
-    p.add_argument("--steps", default="2,1,0.5,0.25",
-                   help="steps in ms, comma separated (default 2,1,0.5,0.25)")
+    p.add_argument("--steps", default="5,2.5,2,1,0.5,0.25",
+                   help="steps in ms, comma separated (default 5,2.5,2,1,0.5,0.25)")
     p.add_argument("--ref", type=float, default=0.05, help="reference step in ms (default 0.05)")
     p.add_argument("--ref-check", default="0.025",
                    help="second reference step (ms) for the default-model rows; '' for none")

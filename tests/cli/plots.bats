@@ -111,7 +111,7 @@ svg_text() {
     # the course: cones and set point from course.csv, footprints, the title
     # with the verdict; the time histories: the six panels
     run svg_text "$BATS_TEST_TMPDIR/r/course.svg"
-    [[ "$output" == *"rollover at t=6.34 s"* ]]
+    [[ "$output" == *"rollover at t=6.25 s"* ]]
     [[ "$output" == *"CG set point"* && "$output" == *"cone"* && "$output" == *"footprint every 0.5 s"* ]]
     run svg_text "$BATS_TEST_TMPDIR/r/trace.svg"
     for l in "speed [km/h]" "steering-wheel angle [deg]" "lateral acceleration" \
@@ -186,7 +186,7 @@ svg_text() {
     run --separate-stderr "$VDTEST" plot "$D/s090" -o "$BATS_TEST_TMPDIR/t" --format svg --no-golden
     [ "$status" -eq 0 ]
     run svg_text "$BATS_TEST_TMPDIR/t/trace.svg"
-    [[ "$output" == *$'\n'"iso-slalom-55 (suv-1600): fail"$'\n'"rollover at t=6.34 s, station 96.8 m (after cone 1)"* ]]
+    [[ "$output" == *$'\n'"iso-slalom-55 (suv-1600): fail"$'\n'"rollover at t=6.25 s, station 95.5 m (after cone 1)"* ]]
     # one key above the panels for the runs, the wheels' key in theirs
     [ "$(printf '%s\n' "$output" | grep -c '^s090$')" -eq 1 ]
     [ "$(printf '%s\n' "$output" | grep -c '^FL$')" -eq 1 ]
