@@ -390,9 +390,11 @@ vd_status vd_ctl_guarded_step(const vd_ctl_plugin *d, void *self, const vd_ctl_s
                             "controller %s: cannot install the crash guard", name);
     /* the stop timer expired, yet the call returned: its signal came late
      * (a CPU timer is checked at the scheduler's ticks, and a loaded
-     * machine can deliver it after the call's end); the call used at
-     * least the stop time, the timer cannot say how much more */
-    if (timed && sig == 0 && used >= stop)
+     * machine can deliver it after the call's end; the kernel's sample of
+     * the thread's CPU time may then still leave the timer a few us: CI's
+     * ASan tier saw 9999.6 of 10000 us after a 50 ms call); the call used
+     * at least the stop time, the timer cannot say how much more */
+    if (timed && sig == 0 && used >= stop * (1.0 - 1e-3))
         return vd_error_set(err, VD_ERR_CONTROLLER, NULL, 0, 0,
                             "controller %s: t=%.4f s: call took more than %.0f us of CPU time "
                             "(its stop), budget %.0f us",

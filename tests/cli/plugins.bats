@@ -133,7 +133,8 @@ nothing_left() {
     # the stop timer's signal may arrive only as the call returns on a
     # loaded machine: then the guard says that the call used more than the stop time
     [[ "$stderr" == *"controller spinner: t=0.0000 s: call stopped after 10000 us of CPU time, budget 1000 us"* ||
-       "$stderr" == *"controller spinner: t=0.0000 s: call took more than 10000 us of CPU time (its stop), budget 1000 us"* ]]
+       "$stderr" == *"controller spinner: t=0.0000 s: call took more than 10000 us of CPU time (its stop), budget 1000 us"* ||
+       "$stderr" =~ "controller spinner: t=0.0000 s: call took "[0-9]{4,}" us, budget 1000 us" ]]
     nothing_left out
 }
 

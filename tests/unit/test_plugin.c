@@ -328,11 +328,19 @@ TEST(plugin_budget)
         CHECK(st == VD_ERR_CONTROLLER);
         /* the timer at 10 budgets (10 ms) stops the 50 ms loop; on a loaded
          * machine its signal can come after the call's end, and the call is
-         * then reported as having used more than the stop time */
+         * then reported as having used more than the stop time, or (should
+         * the kernel's CPU sample lag further) as over its budget by what
+         * the timer saw: an overrun, at the first call, in every case */
+        double took = 0.0;
+        int over = sscanf(err.msg,
+                          "controller spinner: t=0.0000 s: call took %lf us, budget 1000 us",
+                          &took) == 1 &&
+                   took >= 9000.0;
         CHECK_MSG(strcmp(err.msg, "controller spinner: t=0.0000 s: call stopped after 10000 us of "
                                   "CPU time, budget 1000 us") == 0 ||
                       strcmp(err.msg, "controller spinner: t=0.0000 s: call took more than 10000 "
-                                      "us of CPU time (its stop), budget 1000 us") == 0,
+                                      "us of CPU time (its stop), budget 1000 us") == 0 ||
+                      over,
                   "'%s'", err.msg);
         lib.def->fini(self);
         /* with 10 ms the call returns (at 50 ms, before the stop at 100 ms)
