@@ -529,12 +529,13 @@ TEST(plugin_run_faults)
                      NULL);
     /* the stop timer fires at 10 budgets of CPU time; on a loaded machine
      * its signal may arrive only as the call returns, and the guard then
-     * reports the call's measured CPU time (the timer's full 10 ms)
-     * instead: either way the overrun stops the run */
+     * reports that the call used more than the stop time: either way the
+     * overrun stops the run */
     expect_run_fault("spin", NULL, 0, 1e-3,
                      "controller spin: t=0.0000 s: call stopped after 10000 us of CPU time, "
                      "budget 1000 us",
-                     "controller spin: t=0.0000 s: call took 10000 us, budget 1000 us");
+                     "controller spin: t=0.0000 s: call took more than 10000 us of CPU time (its "
+                     "stop), budget 1000 us");
     const double f3[2] = {3, 1.0};
     expect_run_fault("faults", f3, 2, 0,
                      "controller faults: t=1.0000 s: yaw-rate sensor implausible", NULL);
