@@ -116,7 +116,6 @@ typedef struct vd_vehicle_out {
     double engine_torque; /* [N m] */
     double turbine_speed; /* [rad/s] */
     double stw_torque;    /* steering-wheel torque the driver holds [N m] */
-    double total_fz;      /* sum of wheel loads [N] */
 } vd_vehicle_out;
 
 /* Derived, constant per run (computed once from the parameters). */

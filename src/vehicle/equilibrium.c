@@ -150,6 +150,9 @@ static int eq_residual(eq_problem *e, const double *q, double *r)
     c.t0 = s->t;
     c.t1 = s->t + EQ_H;
     c.s0 = NULL;
+    for (int i = 0; i < VD_NWHEEL; i++) /* the powertrain at the trial spins */
+        c.spin_mid[i] = s->w[i].omega;
+    c.spin_mid[VD_NWHEEL] = s->engine_speed;
     c.damping = !m->sw.no_damping;
     c.no_tire_forces = m->sw.no_tire_forces;
     c.env = e->in ? e->in->env : NULL; /* the simulator's surface (model.h) */
@@ -174,7 +177,6 @@ static int eq_residual(eq_problem *e, const double *q, double *r)
         return -1;
     eq_equations(e, q, &c, r);
     out->speed = hypot(s->vel[0], s->vel[1]);
-    out->total_fz = c.fz[0] + c.fz[1] + c.fz[2] + c.fz[3];
     for (int i = 0; i < VD_NWHEEL; i++)
         e->spin[i] = c.vxc[i] / c.rd[i];
     return 0;

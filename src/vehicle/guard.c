@@ -141,14 +141,20 @@ int vd_model_stage_outputs(int k)
 }
 
 /* The variable's copy for wheel i (i = 0 for a scalar). */
+/* v's value for wheel i (i = 0 for a scalar) in the struct at base */
+static double *field_at(const void *base, const svar *v, int i)
+{
+    return (double *)(void *)((const char *)base + v->off + (size_t)i * v->stride);
+}
+
 static double *var_at(const svar *v, int i, const vd_model *m, const vd_vehicle_inputs *in,
                       const vd_step_ctx *c)
 {
-    const char *base = v->base == B_STATE ? (const char *)&m->s
-                       : v->base == B_CTX ? (const char *)c
-                       : v->base == B_OUT ? (const char *)&m->out
-                                          : (const char *)in;
-    return (double *)(void *)(base + v->off + (size_t)i * v->stride);
+    const void *base = v->base == B_STATE ? (const void *)&m->s
+                       : v->base == B_CTX ? (const void *)c
+                       : v->base == B_OUT ? (const void *)&m->out
+                                          : (const void *)in;
+    return field_at(base, v, i);
 }
 
 vd_status vd_diverged(vd_error *err, double t, int stage, const char *what)
@@ -173,10 +179,7 @@ static int find_not_finite(const vd_model *m, const vd_vehicle_inputs *in, const
             if (v->input != (pass > 0) || (pass == 2 && (v->base != B_STATE || !c->s0)))
                 continue;
             for (int i = 0; i < (v->stride ? VD_NWHEEL : 1); i++) {
-                const double *x =
-                    pass == 2 ? (const double *)(const void *)((const char *)c->s0 + v->off +
-                                                               (size_t)i * v->stride)
-                              : var_at(v, i, m, in, c);
+                const double *x = pass == 2 ? field_at(c->s0, v, i) : var_at(v, i, m, in, c);
                 if (isfinite(*x))
                     continue;
                 if (v->stride)

@@ -153,11 +153,10 @@ typedef struct vd_step_ctx {
     /* powertrain */
     vd_drive dr;
     double kd_common; /* d(shaft torque)/d(wheel speed) share before the split [N m s] */
-    /* the wheel spins and (last) the engine speed predicted for the step's
-     * midpoint, where the powertrain is evaluated (model.c); spin_pred = 0
-     * (the equilibrium's vanishing step): the state's */
+    /* the wheel spins and (last) the engine speed the powertrain is
+     * evaluated at: predicted for the step's midpoint (model.c), the trial
+     * state's in the equilibrium's vanishing step */
     double spin_mid[VD_NWHEEL + 1];
-    int spin_pred;
     /* tires */
     double fxd[VD_NWHEEL], fyd[VD_NWHEEL]; /* dynamic tire forces, contact frame [N] */
     double wdot[VD_NWHEEL];                /* spin acceleration over the step [rad/s^2] */
@@ -237,7 +236,7 @@ void vd_contact_stage(const vd_vehicle_params *p, const vd_model_geom *g,
 /* brakes.c: the wheel pressures under the controllers' requests (in->ctl). */
 void vd_brakes_stage(const vd_vehicle_params *p, vd_vehicle_state *s,
                      const vd_vehicle_inputs *in, vd_step_ctx *c, const vd_vehicle_out *out);
-/* powertrain.c: torques at the spins of c->spin_mid (or the state's), then
+/* powertrain.c: torques at the spins and engine speed of c->spin_mid, then
  * the engine speed and gear advanced (semi-implicit in the pump load). */
 void vd_powertrain_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_vehicle_state *s,
                          const vd_vehicle_inputs *in, int hint[4], vd_step_ctx *c,
@@ -245,6 +244,13 @@ void vd_powertrain_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_
 /* wheels.c: the tire forces and the wheel spin + deflection solve. */
 void vd_wheels_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_vehicle_state *s,
                      vd_step_ctx *c, vd_vehicle_out *out);
+/* x(t + h) from x(t) and x(t + h/2): the midpoint step's extrapolation of
+ * an advanced state to the step's end (model.c, wheels.c) */
+static inline double vd_at_end(double x0, double xm)
+{
+    return 2.0 * xm - x0;
+}
+
 /* wheels.c: the spins and tread deflections at the step's end from their
  * start (s0) and the midpoint values vd_wheels_stage left in s (model.c's
  * step); a braked wheel is not turned backwards, a held one stays held. */

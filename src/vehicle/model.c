@@ -140,7 +140,6 @@ vd_status vd_model_init(vd_model *m, const vd_vehicle_params *p, const vd_road *
         m->out.w[i].mu = 1.0;
     }
     m->out.speed = v0;
-    m->out.total_fz = p->mass * VD_G;
     /* the level start above is the first guess of the equilibrium on the
      * road under the car (equilibrium.c) */
     if (road)
@@ -277,24 +276,18 @@ static void forces_at_mid(const vd_model *m, vd_vehicle_out *out)
     }
 }
 
-/* x(t + h) from x(t) and x(t + h/2) */
-static double at_end(double x0, double xm)
-{
-    return 2.0 * xm - x0;
-}
-
 /* The lagged states the stages advanced to the midpoint (steering,
  * brakes, powertrain), at the step's end; the spin rates remembered. */
 static void lags_at_end(vd_model *m, const vd_vehicle_state *s0, double h)
 {
     vd_vehicle_state *s = &m->s;
-    s->rack_angle = at_end(s0->rack_angle, s->rack_angle);
+    s->rack_angle = vd_at_end(s0->rack_angle, s->rack_angle);
     for (int i = 0; i < VD_NWHEEL; i++) {
-        double pb = at_end(s0->w[i].p_brake, s->w[i].p_brake);
+        double pb = vd_at_end(s0->w[i].p_brake, s->w[i].p_brake);
         s->w[i].p_brake = pb > 0.0 ? pb : 0.0; /* a dump to 0 within the step */
         m->spin_rate[i] = (s->w[i].omega - s0->w[i].omega) / h;
     }
-    double we = at_end(s0->engine_speed, s->engine_speed);
+    double we = vd_at_end(s0->engine_speed, s->engine_speed);
     s->engine_speed = we > 0.0 ? we : 0.0;
     m->spin_rate[VD_NWHEEL] = (s->engine_speed - s0->engine_speed) / h;
     /* a shift at the midpoint starts its timer there; else a whole step */
@@ -350,7 +343,6 @@ static void outputs_at_end(vd_model *m, vd_vehicle_out *out)
         out_at_end(&out->acc_body[k], &o->acc_body[k], have);
     out_at_end(&out->turbine_speed, &o->turbine_speed, have);
     out_at_end(&out->stw_torque, &o->stw_torque, have);
-    out_at_end(&out->total_fz, &o->total_fz, have);
     m->have_mid = 1;
 }
 
@@ -362,7 +354,6 @@ static void predict_spins(const vd_model *m, double h, vd_step_ctx *c)
     for (int i = 0; i < VD_NWHEEL; i++)
         c->spin_mid[i] = s->w[i].omega + 0.5 * h * m->spin_rate[i];
     c->spin_mid[VD_NWHEEL] = s->engine_speed + 0.5 * h * m->spin_rate[VD_NWHEEL];
-    c->spin_pred = 1;
 }
 
 vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_error *err)
@@ -413,7 +404,6 @@ vd_status vd_model_step(vd_model *m, const vd_vehicle_inputs *in, double h, vd_e
     memcpy(m->acc_mid, c.acc, sizeof m->acc_mid);
     memcpy(m->zdd_mid, c.zdd, sizeof m->zdd_mid);
     s->t = s0.t + h;
-    out->total_fz = c.fz[0] + c.fz[1] + c.fz[2] + c.fz[3];
     outputs_at_end(m, out);
     out->speed = sqrt(s->vel[0] * s->vel[0] + s->vel[1] * s->vel[1]);
     out->sideslip = out->speed > 0.5 ? vd_atan2(s->vel[1], s->vel[0]) : 0.0;

@@ -171,14 +171,10 @@ void vd_powertrain_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_
                          vd_vehicle_out *out)
 {
     vd_drive *dr = &c->dr;
-    /* at the spins and the engine speed of the step's midpoint (model.c),
-     * else (the equilibrium's vanishing step) at the state's */
-    double omega[VD_NWHEEL];
-    for (int i = 0; i < VD_NWHEEL; i++)
-        omega[i] = c->spin_pred ? c->spin_mid[i] : s->w[i].omega;
-    double we = c->spin_pred ? c->spin_mid[VD_NWHEEL] : s->engine_speed;
-    vd_powertrain_eval(&p->powertrain, g, s->gear, omega, we, in->throttle, in->neutral, dr,
-                       hint);
+    /* at the spins and the engine speed of the step's midpoint (model.c;
+     * the equilibrium's vanishing step: the trial state's) */
+    vd_powertrain_eval(&p->powertrain, g, s->gear, c->spin_mid, c->spin_mid[VD_NWHEEL],
+                       in->throttle, in->neutral, dr, hint);
     /* a controller's engine torque reduction (TCS, ESC: controller.h) takes
      * that share of the engine's driving torque away, as the engine control
      * unit does by ignition retard and fuel cut; the drag torque (negative)

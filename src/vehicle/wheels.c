@@ -262,6 +262,13 @@ static void free_finish(double fz, vd_wheel_state *w, vd_wheel_out *wo, double *
     wo->slip = 0.0;
 }
 
+/* Wheel i's tire carries load (its tangential forces on): the rolling
+ * solve; else the free one (in the air, or the test switch). */
+static int wheel_rolling(const vd_step_ctx *c, int i)
+{
+    return !c->no_tire_forces && c->fz[i] > 0.0;
+}
+
 /* Wheel i's inputs from the stages before. */
 static void wheel_input(const vd_vehicle_params *p, const vd_model_geom *g, const vd_step_ctx *c,
                         const vd_vehicle_state *s, int i, wheel_in *a)
@@ -288,7 +295,7 @@ void vd_wheels_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_vehi
     vd_tire_out tf[VD_NWHEEL];
     int rolling[VD_NWHEEL];
     for (int i = 0; i < VD_NWHEEL; i++) {
-        rolling[i] = !c->no_tire_forces && c->fz[i] > 0.0;
+        rolling[i] = wheel_rolling(c, i);
         if (rolling[i])
             tire_forces(&p->tire[vd_axle_of(i)], &g->tire[vd_axle_of(i)], c, i, s->w[i].omega,
                         &tf[i]);
@@ -309,7 +316,7 @@ void vd_wheels_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_vehi
      * T = T(u_m) + kd (u+ - u_m), while the solve's term (wheel_spins)
      * reads from the start u: the difference kd (u_m - u) goes to the
      * right-hand sides */
-    if (c->spin_pred && c->kd_common != 0.0) {
+    if (c->kd_common != 0.0) {
         double du = 0.0;
         for (int i = 0; i < VD_NWHEEL; i++)
             du += g->drive_share[i] * (c->spin_mid[i] - om0[i]);
@@ -345,11 +352,11 @@ void vd_wheels_end(vd_vehicle_state *s, const vd_vehicle_state *s0, const vd_ste
     for (int i = 0; i < VD_NWHEEL; i++) {
         vd_wheel_state *w = &s->w[i];
         const vd_wheel_state *w0 = &s0->w[i];
-        if (!c->no_tire_forces && c->fz[i] > 0.0) {
-            w->xe = 2.0 * w->xe - w0->xe;
-            w->ye = 2.0 * w->ye - w0->ye;
+        if (wheel_rolling(c, i)) {
+            w->xe = vd_at_end(w0->xe, w->xe);
+            w->ye = vd_at_end(w0->ye, w->ye);
         } /* else in the air: relaxed at once (free_finish), at the end too */
-        double om = 2.0 * w->omega - w0->omega;
+        double om = vd_at_end(w0->omega, w->omega);
         /* the brake is Coulomb friction: a wheel it held at the midpoint
          * is held at the end, and one it stops within the step stops at 0 */
         if (out->w[i].brake_torque > 0.0 && (w->omega == 0.0 || om * w0->omega < 0.0))
