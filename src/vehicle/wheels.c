@@ -358,8 +358,10 @@ void vd_wheels_end(vd_vehicle_state *s, const vd_vehicle_state *s0, const vd_ste
         } /* else in the air: relaxed at once (free_finish), at the end too */
         double om = vd_at_end(w0->omega, w->omega);
         /* the brake is Coulomb friction: a wheel it held at the midpoint
-         * is held at the end, and one it stops within the step stops at 0 */
-        if (out->w[i].brake_torque > 0.0 && (w->omega == 0.0 || om * w0->omega < 0.0))
+         * (in the air too, where no holding torque is reported) is held at
+         * the end, and one it stops within the step stops at 0 */
+        const vd_wheel_out *wo = &out->w[i];
+        if (wo->locked || (wo->brake_torque > 0.0 && om * w0->omega < 0.0))
             om = 0.0;
         w->omega = om;
     }

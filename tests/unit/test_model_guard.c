@@ -74,3 +74,42 @@ TEST(model_nan_guard_names_the_state)
     CHECK_MSG(strcmp(err.msg, "t=0.0110 s: contact: zeta_dot_RL not finite") == 0, "message: %s",
               err.msg);
 }
+
+/* The brake is Coulomb friction: it stops a spinning wheel and holds it,
+ * it never turns it backwards. With the tires' tangential forces off
+ * (sw.no_tire_forces: every wheel takes the unloaded wheel's solve, where
+ * no holding torque is reported) and the gearbox in neutral, the brake
+ * alone acts on the spins from 20 m/s: each wheel's spin must fall monotonically to exactly 0 within
+ * the run and stay there. The midpoint step extrapolates a spin to the
+ * step's end, 2 w(mid) - w(start); a wheel held at the midpoint must not
+ * come out at -w(start). */
+TEST(model_brake_never_reverses_a_wheel)
+{
+    vd_error err;
+    vd_vehicle_inputs in;
+    memset(&in, 0, sizeof in);
+    in.brake_pedal = 1.0;
+    in.neutral = 1; /* no drive torque: the brake alone */
+    CHECK(setup(20.0, &err) == VD_OK);
+    M.sw.no_tire_forces = 1;
+    double prev[4];
+    int stopped[4] = {0, 0, 0, 0};
+    for (int i = 0; i < 4; i++)
+        prev[i] = M.s.w[i].omega;
+    for (int k = 0; k < 2000; k++) {
+        if (vd_model_step(&M, &in, 1e-3, &err) != VD_OK) {
+            CHECK_MSG(0, "step %d: %s", k, err.msg);
+            return;
+        }
+        for (int i = 0; i < 4; i++) {
+            double w = M.s.w[i].omega;
+            CHECK_MSG(w >= 0.0 && w <= prev[i], "wheel %d at t=%.3f s: %.6g after %.6g rad/s", i,
+                      M.s.t, w, prev[i]);
+            CHECK_MSG(!stopped[i] || w == 0.0, "wheel %d released at t=%.3f s", i, M.s.t);
+            stopped[i] |= w == 0.0;
+            prev[i] = w;
+        }
+    }
+    for (int i = 0; i < 4; i++)
+        CHECK_MSG(stopped[i], "wheel %d still spins at %.3g rad/s after 2 s", i, prev[i]);
+}
