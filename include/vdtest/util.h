@@ -19,6 +19,20 @@ static inline double vd_clamp(double x, double lo, double hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
+/* A law run every step as an approximation of a continuous one (the
+ * maneuvers' speed control, the PI ABS): the model's step applies the mean
+ * of its inputs over the step, the law's value at the midpoint, its output
+ * u of the step's start extrapolated by half its last change. *u_prev
+ * keeps u for the next call, *have says there was a last one (0: u as it
+ * is; then set). */
+static inline double vd_mid_output(double u, double *u_prev, int *have)
+{
+    double m = *have ? u + 0.5 * (u - *u_prev) : u;
+    *u_prev = u;
+    *have = 1;
+    return m;
+}
+
 /* ---- strings ---------------------------------------------------------------- */
 /* Copy src into dst[n] (n > 0), always terminated, truncating. */
 void vd_copy_trunc(char *dst, size_t n, const char *src);

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 
 #include "ctl.h"
+#include "vdtest/util.h"
 
 static const vd_ctl_param_def params[] = {
     {"target_slip", "", 0.01, 0.9, 0.15, "braking slip the controller holds"},
@@ -66,14 +67,8 @@ static double pi_share(abs_pi *a, int i, double slip)
     if (a->ki > 0.0 && a->integ[i] > 1.0 / a->ki)
         a->integ[i] = 1.0 / a->ki;
     double u = a->kp * e + a->ki * a->integ[i];
-    u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
-    /* a continuous PI run every step: the model's step applies its value
-     * at the step's midpoint, the output extrapolated by half its last
-     * change (as the maneuvers' speed control does: maneuver/blocks.c) */
-    double um = a->have[i] ? u + 0.5 * (u - a->u_prev[i]) : u;
-    a->u_prev[i] = u;
-    a->have[i] = 1;
-    return um < 0.0 ? 0.0 : (um > 1.0 ? 1.0 : um);
+    /* a continuous PI run every step: its value at the step's midpoint */
+    return vd_clamp(vd_mid_output(vd_clamp(u, 0.0, 1.0), &a->u_prev[i], &a->have[i]), 0.0, 1.0);
 }
 
 /* Select-low on the rear axle, the yaw-moment build-up cap on the front. */

@@ -39,17 +39,6 @@ static double throttle_feedforward(const vd_model *m, double v)
     return throttle_for_force(m, v, road_load(m, v));
 }
 
-/* A controller that runs every step approximates a continuous law; the
- * model's step applies the mean of its inputs over the step, the law's
- * value at the midpoint: its output u of the step's start extrapolated by
- * half its last change (u_prev), once there is one (have). */
-static double mid_out(double u, double *u_prev, int have)
-{
-    double m = have ? u + 0.5 * (u - *u_prev) : u;
-    *u_prev = u;
-    return m;
-}
-
 double vd_speed_control(const vd_model *m, vd_speed_hold *h, double v_set, double dt)
 {
     const double kp = 0.3, ki = 0.3; /* [1/(m/s)], [1/(m s)] */
@@ -58,9 +47,7 @@ double vd_speed_control(const vd_model *m, vd_speed_hold *h, double v_set, doubl
     double u = ff + kp * e + ki * h->i;
     if ((u < 1.0 || e < 0) && (u > 0.0 || e > 0))
         h->i += e * dt; /* conditional integration: no wind-up */
-    double um = mid_out(vd_clamp(u, 0.0, 1.0), &h->u_prev, h->have);
-    h->have = 1;
-    return vd_clamp(um, 0.0, 1.0);
+    return vd_clamp(vd_mid_output(vd_clamp(u, 0.0, 1.0), &h->u_prev, &h->have), 0.0, 1.0);
 }
 
 double vd_curvature_control(const vd_model *m, vd_curv_hold *h, double radius, double dt)
@@ -71,9 +58,7 @@ double vd_curvature_control(const vd_model *m, vd_curv_hold *h, double radius, d
     double e = 1.0 / radius - kappa;
     double L = p->wheelbase, i = p->steering.ratio;
     h->i += e * dt;
-    double um = mid_out(i * (L / radius + L * (1.0 * e + 2.0 * h->i)), &h->u_prev, h->have);
-    h->have = 1;
-    return um;
+    return vd_mid_output(i * (L / radius + L * (1.0 * e + 2.0 * h->i)), &h->u_prev, &h->have);
 }
 
 double vd_ramp(double t, double t0, double dur, double amp)
@@ -145,9 +130,9 @@ void vd_accel_control(const vd_model *m, vd_accel_hold *h, double a, int neutral
                (h->v_ref <= 0.0 && e <= 0.0);
     if (!wind)
         h->i += e * dt;
-    in->throttle = vd_clamp(mid_out(u, &h->u_prev, h->have), 0.0, 1.0);
-    in->brake_pedal = vd_clamp(mid_out(pedal, &h->b_prev, h->have), 0.0, 1.0);
-    h->have = 1;
+    int have = h->have; /* one flag for both pedals */
+    in->throttle = vd_clamp(vd_mid_output(u, &h->u_prev, &have), 0.0, 1.0);
+    in->brake_pedal = vd_clamp(vd_mid_output(pedal, &h->b_prev, &h->have), 0.0, 1.0);
 }
 
 /* ---- open-loop inputs ------------------------------------------------------------- */

@@ -20,7 +20,7 @@
  * throttle [0, 1] that holds v_set [m/s]. */
 typedef struct vd_speed_hold {
     double i;      /* integral of the speed error [m] */
-    double u_prev; /* the last output (the midpoint's: blocks.c mid_out) */
+    double u_prev; /* the last output (vd_mid_output, util.h) */
     int have;
 } vd_speed_hold;
 double vd_speed_control(const vd_model *m, vd_speed_hold *h, double v_set, double dt);
@@ -30,7 +30,7 @@ double vd_speed_control(const vd_model *m, vd_speed_hold *h, double v_set, doubl
  * curvature error (yaw rate / speed); the steering-wheel angle [rad]. */
 typedef struct vd_curv_hold {
     double i;      /* integral of the curvature error [s/m] */
-    double u_prev; /* the last output (the midpoint's: blocks.c mid_out) */
+    double u_prev; /* the last output (vd_mid_output, util.h) */
     int have;
 } vd_curv_hold;
 double vd_curvature_control(const vd_model *m, vd_curv_hold *h, double radius, double dt);
@@ -109,7 +109,7 @@ typedef struct vd_accel_hold {
     int started;
     double v_ref;          /* [m/s] */
     double i;              /* integral of the speed error [m] */
-    double u_prev, b_prev; /* the last throttle and brake (blocks.c mid_out) */
+    double u_prev, b_prev; /* the last throttle and brake (vd_mid_output, util.h) */
     int have;
 } vd_accel_hold;
 void vd_accel_control(const vd_model *m, vd_accel_hold *h, double a, int neutral, double dt,
