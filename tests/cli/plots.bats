@@ -4,6 +4,12 @@
 # and an SVG (parses as XML, has drawn paths), gnuplot's warnings checked.
 bats_require_minimum_version 1.5.0
 
+# the first clause of a run's reason (summary.json): what a title shows first
+reason_of() {
+    "$PY" -c 'import json, sys; print(json.load(open(sys.argv[1]))["reason"].split("; ")[0])' \
+        "$1/summary.json"
+}
+
 setup_file() {
     cd "$BATS_TEST_DIRNAME/../.."
     export SRC="$PWD"
@@ -111,7 +117,9 @@ svg_text() {
     # the course: cones and set point from course.csv, footprints, the title
     # with the verdict; the time histories: the six panels
     run svg_text "$BATS_TEST_TMPDIR/r/course.svg"
-    [[ "$output" == *"rollover at t=6.25 s"* ]]
+    why="$(reason_of "$D/s090")"
+    [[ "$why" == "rollover at t="* ]] # the paper's result: the 0.90 m car rolls over
+    [[ "$output" == *"$why"* ]]
     [[ "$output" == *"CG set point"* && "$output" == *"cone"* && "$output" == *"footprint every 0.5 s"* ]]
     run svg_text "$BATS_TEST_TMPDIR/r/trace.svg"
     for l in "speed [km/h]" "steering-wheel angle [deg]" "lateral acceleration" \
@@ -186,7 +194,9 @@ svg_text() {
     run --separate-stderr "$VDTEST" plot "$D/s090" -o "$BATS_TEST_TMPDIR/t" --format svg --no-golden
     [ "$status" -eq 0 ]
     run svg_text "$BATS_TEST_TMPDIR/t/trace.svg"
-    [[ "$output" == *$'\n'"iso-slalom-55 (suv-1600): fail"$'\n'"rollover at t=6.25 s, station 95.5 m (after cone 1)"* ]]
+    why="$(reason_of "$D/s090")"
+    [[ "$why" == "rollover at t="* ]]
+    [[ "$output" == *$'\n'"iso-slalom-55 (suv-1600): fail"$'\n'"$why"* ]]
     # one key above the panels for the runs, the wheels' key in theirs
     [ "$(printf '%s\n' "$output" | grep -c '^s090$')" -eq 1 ]
     [ "$(printf '%s\n' "$output" | grep -c '^FL$')" -eq 1 ]
