@@ -20,10 +20,14 @@ defaults:
 signals:
   "slip_*": {atol: 0.003}      # 0.3 % slip; locking wheels run from 10 % to 100 % within a few steps
   # the engine torque has a sharp peak where the gearbox shifts down near
-  # the stop; a step earlier or later the peak falls elsewhere between two
-  # rows: measured up to 2.6x the 0.5 % band; with the midpoint step
-  # (2026-12-18) the brake onset 1 ms earlier puts the last row's idle
-  # torque 1.27 N*m (2.2 % of the signal's peak) off at 4.32 s
+  # the stop (3 -> 2 at 4.319 s): it climbs to 8.2 N*m and falls by
+  # 1.2 N*m within the step after the shift (a 1 kHz trace shows it, the
+  # same curve shifted by the onset for brake_start 0.999/1/1.001 s). A
+  # 100 Hz row lands on the peak or a step after it, so a 1 ms earlier
+  # onset leaves the golden's peak row 1.25 N*m above every row of the
+  # result within 10 ms: 2.1 % of the signal's peak (58.4 N*m), which the
+  # tube's time window cannot absorb (measured 1.3 % with the first-order
+  # step, whose shift fell 1 ms later relative to the rows). Hence 3 %
   eng_torq: {rtol: 3 %}
   # near the stop (where in the last row before rest the stopped tread
   # starts to stick, wheels.c, measured 1.7x the 0.5 % band alone) the
