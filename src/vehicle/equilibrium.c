@@ -5,7 +5,8 @@
  * with a vanishing step (EQ_H: the implicit solves return the forces and
  * rates at the state), and vd_bodies_accel gives the chassis' and
  * carriers' accelerations. A damped Newton iteration with a
- * finite-difference Jacobian drives them to zero. So whatever the stages
+ * finite-difference Jacobian drives them to zero; the Jacobian is kept
+ * while it serves (eq_solve). So whatever the stages
  * compute (carrier directions e_i, kinematics tables, tire model, road
  * shape) the start is an equilibrium of the same equations the step
  * integrates; nothing here copies their formulas.
@@ -47,10 +48,11 @@
  * not move the solution: for the linearly implicit solves a state is a
  * fixed point of the step exactly when its rates vanish. */
 #define EQ_H 1e-6
-#define EQ_DQ 1e-7   /* finite-difference step, relative to max(1, |q|) [m, rad, rad/s] */
-#define EQ_TOL 1e-7  /* converged: max |rate| [m/s^2, rad/s^2, m/s] */
-#define EQ_ITER 40   /* Newton iterations at most */
-#define EQ_NQ_MAX 16 /* unknowns at most */
+#define EQ_DQ 1e-7        /* finite-difference step, relative to max(1, |q|) [m, rad, rad/s] */
+#define EQ_TOL 1e-7       /* converged: max |rate| [m/s^2, rad/s^2, m/s] */
+#define EQ_ITER 40        /* Newton iterations at most */
+#define EQ_NQ_MAX 16      /* unknowns at most */
+#define EQ_CHORD_GAIN 0.1 /* a kept Jacobian serves while each step cuts the residual 10x */
 
 typedef struct eq_problem {
     vd_model *m;
@@ -190,47 +192,59 @@ static double eq_norm(const double *r, int n)
     return x;
 }
 
-/* Solve A x = b (n x n, partial pivoting), x into b. Nonzero when
- * singular. */
-static int eq_lin_solve(double A[EQ_NQ_MAX][EQ_NQ_MAX], double *b, int n)
+/* LU factors of A (n x n, partial pivoting) in place, the row exchanges
+ * in piv. Nonzero when singular. */
+static int eq_lu_factor(double A[EQ_NQ_MAX][EQ_NQ_MAX], int *piv, int n)
 {
     for (int k = 0; k < n; k++) {
-        int piv = k;
+        int p = k;
         for (int i = k + 1; i < n; i++)
-            if (fabs(A[i][k]) > fabs(A[piv][k]))
-                piv = i;
-        if (!(fabs(A[piv][k]) > 0.0))
+            if (fabs(A[i][k]) > fabs(A[p][k]))
+                p = i;
+        if (!(fabs(A[p][k]) > 0.0))
             return -1;
+        piv[k] = p;
         for (int j = 0; j < n; j++) {
             double t = A[k][j];
-            A[k][j] = A[piv][j];
-            A[piv][j] = t;
+            A[k][j] = A[p][j];
+            A[p][j] = t;
         }
-        double t = b[k];
-        b[k] = b[piv];
-        b[piv] = t;
         for (int i = k + 1; i < n; i++) {
             double f = A[i][k] / A[k][k];
-            for (int j = k; j < n; j++)
+            A[i][k] = f;
+            for (int j = k + 1; j < n; j++)
                 A[i][j] -= f * A[k][j];
-            b[i] -= f * b[k];
         }
     }
+    return 0;
+}
+
+/* x = A^-1 b from the factors of eq_lu_factor, in place in b. */
+static void eq_lu_solve(double A[EQ_NQ_MAX][EQ_NQ_MAX], const int *piv, double *b, int n)
+{
+    for (int k = 0; k < n; k++) { /* the row exchanges first (whole rows moved) */
+        double t = b[k];
+        b[k] = b[piv[k]];
+        b[piv[k]] = t;
+    }
+    for (int k = 0; k < n; k++)
+        for (int i = k + 1; i < n; i++)
+            b[i] -= A[i][k] * b[k];
     for (int k = n - 1; k >= 0; k--) {
         double s = b[k];
         for (int j = k + 1; j < n; j++)
             s -= A[k][j] * b[j];
         b[k] = s / A[k][k];
     }
-    return 0;
 }
 
-/* One damped Newton step from q (residual r, norm *nr); returns 0 when it
- * improved the residual. */
-static int eq_newton_step(eq_problem *e, double *q, double *r, double *nr)
+/* The Jacobian of the residual at q (residual r) by forward differences,
+ * factorised. Nonzero when a trial state fails or it is singular. */
+static int eq_jacobian(eq_problem *e, const double *q, const double *r,
+                       double J[EQ_NQ_MAX][EQ_NQ_MAX], int *piv)
 {
     int n = e->nq;
-    double J[EQ_NQ_MAX][EQ_NQ_MAX], dq[EQ_NQ_MAX], qt[EQ_NQ_MAX], rt[EQ_NQ_MAX];
+    double qt[EQ_NQ_MAX], rt[EQ_NQ_MAX];
     for (int j = 0; j < n; j++) {
         memcpy(qt, q, sizeof qt);
         double d = EQ_DQ * fmax(1.0, fabs(q[j]));
@@ -240,10 +254,19 @@ static int eq_newton_step(eq_problem *e, double *q, double *r, double *nr)
         for (int i = 0; i < n; i++)
             J[i][j] = (rt[i] - r[i]) / d;
     }
+    return eq_lu_factor(J, piv, n);
+}
+
+/* One damped step q - J^-1 r from q (residual r, norm *nr) with the
+ * factored J; returns 0 when it improved the residual. */
+static int eq_newton_step(eq_problem *e, double J[EQ_NQ_MAX][EQ_NQ_MAX], const int *piv,
+                          double *q, double *r, double *nr)
+{
+    int n = e->nq;
+    double dq[EQ_NQ_MAX], qt[EQ_NQ_MAX], rt[EQ_NQ_MAX];
     for (int i = 0; i < n; i++)
         dq[i] = -r[i];
-    if (eq_lin_solve(J, dq, n) != 0)
-        return -1;
+    eq_lu_solve(J, piv, dq, n);
     for (double a = 1.0; a > 1e-3; a *= 0.5) {
         for (int k = 0; k < n; k++)
             qt[k] = q[k] + a * dq[k];
@@ -260,17 +283,32 @@ static int eq_newton_step(eq_problem *e, double *q, double *r, double *nr)
     return -1;
 }
 
-/* Newton from q until converged or stuck; the best state is left in m->s. */
+/* Newton from q until converged or stuck; the best state is left in m->s.
+ * The Jacobian is kept while it serves (a chord iteration: each step then
+ * costs one residual, not nq + 1), and taken again where a step with it
+ * gains less than EQ_CHORD_GAIN or fails. */
 static double eq_solve(eq_problem *e, double *q)
 {
-    double r[EQ_NQ_MAX], nr;
+    double r[EQ_NQ_MAX], nr, J[EQ_NQ_MAX][EQ_NQ_MAX];
+    int piv[EQ_NQ_MAX], fresh = 0;
     e->out0 = e->m->out;
     if (eq_residual(e, q, r) != 0)
         return INFINITY;
     nr = eq_norm(r, e->nq);
     for (int it = 0; it < EQ_ITER && nr > EQ_TOL; it++) {
-        if (eq_newton_step(e, q, r, &nr) != 0)
-            break;
+        if (!fresh) {
+            if (eq_jacobian(e, q, r, J, piv) != 0)
+                break;
+            fresh = 1;
+        }
+        double before = nr;
+        if (eq_newton_step(e, J, piv, q, r, &nr) != 0) {
+            if (fresh == 1)
+                break; /* a new Jacobian does not help either */
+            fresh = 0; /* try again with a new one */
+            continue;
+        }
+        fresh = nr < EQ_CHORD_GAIN * before ? 2 : 0;
         e->out0 = e->m->out; /* the forces of the accepted point */
         if (eq_residual(e, q, r) != 0)
             return INFINITY;
