@@ -111,9 +111,14 @@ one_line() {
     [[ "$output" == "plainfile/g: cannot create directory plainfile: Not a directory" ]]
 
     run "$VDTEST" plot sw -o plainfile/pics
-    [ "$status" -eq 2 ]
     one_line
-    [[ "$output" == "plainfile/pics: cannot create directory plainfile: Not a directory" ]]
+    if command -v gnuplot >/dev/null 2>&1; then
+        [ "$status" -eq 2 ]
+        [[ "$output" == "plainfile/pics: cannot create directory plainfile: Not a directory" ]]
+    else # plot looks for gnuplot before it makes its directory (nothing made)
+        [ "$status" -eq 3 ]
+        [[ "$output" == "vdtest plot: gnuplot not found: "* ]]
+    fi
     [ -z "$(ls sw | grep -v -e '^points$' -e '^manifest.json$' -e '^results.csv$')" ]
     no_leftovers .
 }
