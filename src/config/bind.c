@@ -90,32 +90,59 @@ static const char *expect_unit(vd_dim dim)
     return vd_dim_si_unit(dim);
 }
 
+/* The path of a number for its messages: base, then [i] and [j] where
+ * they are >= 0 (a list's item, a table point's x or y). Formatted only
+ * when a message needs it: a sweep worker binds every key of its point
+ * again, and the texts were most of that. */
+typedef struct num_path {
+    const char *base;
+    int i, j;
+} num_path;
+
+static const char *num_path_text(const num_path *np, char *buf, size_t n)
+{
+    if (np->i < 0)
+        return np->base;
+    if (np->j < 0)
+        snprintf(buf, n, "%s[%d]", np->base, np->i);
+    else
+        snprintf(buf, n, "%s[%d][%d]", np->base, np->i, np->j);
+    return buf;
+}
+
+/* "a number in m/s" or "a number" */
+static const char *expect_text(vd_dim dim, char *buf, size_t n)
+{
+    const char *si = expect_unit(dim);
+    if (si[0])
+        snprintf(buf, n, "a number in %s", si);
+    else
+        snprintf(buf, n, "a number");
+    return buf;
+}
+
 /* Parse a number with units at n. label is the key name used in "X takes
  * ...". plain_only: no unit suffix at all (KPI limits). Returns 0 or -1
  * (reported). */
-int cfg_get_number(cfg_binder *b, cfg_node *n, vd_dim dim, const cfg_range *range,
-                   const char *path, const char *label, int plain_only, double *out)
+static int get_number_at(cfg_binder *b, cfg_node *n, vd_dim dim, const cfg_range *range,
+                         num_path np, const char *label, int plain_only, double *out)
 {
-    char what[128];
-    const char *si = expect_unit(dim);
-    char expect[64];
-    if (si[0])
-        snprintf(expect, sizeof expect, "a number in %s", si);
-    else
-        snprintf(expect, sizeof expect, "a number");
+    char what[128], pb[400], eb[64];
     if (n->kind != CFG_SCALAR || cfg_scalar_is_null(n)) {
         cfg_node_describe(n, what, sizeof what);
-        cfg_bind_error(b, n, "%s: expected %s, found %s", path, expect, what);
+        cfg_bind_error(b, n, "%s: expected %s, found %s", num_path_text(&np, pb, sizeof pb),
+                       expect_text(dim, eb, sizeof eb), what);
         return -1;
     }
     if (n->quoted) {
         cfg_node_describe(n, what, sizeof what);
-        cfg_bind_error(b, n, "%s: expected %s, found %s (write numbers without quotes)", path,
-                       expect, what);
+        cfg_bind_error(b, n, "%s: expected %s, found %s (write numbers without quotes)",
+                       num_path_text(&np, pb, sizeof pb), expect_text(dim, eb, sizeof eb), what);
         return -1;
     }
     if (memchr(n->text, '\0', n->len)) {
-        cfg_bind_error(b, n, "%s: expected %s, found text with a NUL byte", path, expect);
+        cfg_bind_error(b, n, "%s: expected %s, found text with a NUL byte",
+                       num_path_text(&np, pb, sizeof pb), expect_text(dim, eb, sizeof eb));
         return -1;
     }
     cfg_uparse r;
@@ -124,9 +151,14 @@ int cfg_get_number(cfg_binder *b, cfg_node *n, vd_dim dim, const cfg_range *rang
         cfg_bind_error(b, n,
                        "%s: expected a plain number without a unit, found '%s' (the "
                        "KPI's unit is part of its name)",
-                       path, r.unit);
+                       num_path_text(&np, pb, sizeof pb), r.unit);
         return -1;
     }
+    if (res == CFG_U_OK && (!range || in_range(range, r.value))) {
+        *out = r.value;
+        return 0;
+    }
+    const char *path = num_path_text(&np, pb, sizeof pb), *si = expect_unit(dim);
     char takes[200];
     switch (res) {
     case CFG_U_OK:
@@ -134,7 +166,8 @@ int cfg_get_number(cfg_binder *b, cfg_node *n, vd_dim dim, const cfg_range *rang
     case CFG_U_EMPTY:
     case CFG_U_NOTNUM:
         cfg_node_describe(n, what, sizeof what);
-        cfg_bind_error(b, n, "%s: expected %s, found %s", path, expect, what);
+        cfg_bind_error(b, n, "%s: expected %s, found %s", path, expect_text(dim, eb, sizeof eb),
+                       what);
         return -1;
     case CFG_U_NONFINITE:
         cfg_bind_error(b, n, "%s: value must be finite (got '%.40s')", path, n->text);
@@ -156,20 +189,24 @@ int cfg_get_number(cfg_binder *b, cfg_node *n, vd_dim dim, const cfg_range *rang
                            cfg_dim_article(r.found_dim), cfg_dim_name(r.found_dim), label, takes);
         return -1;
     }
-    if (range && !in_range(range, r.value)) {
-        char side[64], whole[96], got[128], allowed[128] = "";
-        range_text(range, r.value, si, side, sizeof side, whole, sizeof whole);
-        if (r.has_unit)
-            snprintf(got, sizeof got, "%.40s = %.6g%s%s", n->text, r.value, si[0] ? " " : "", si);
-        else
-            snprintf(got, sizeof got, "%.40s", n->text);
-        if (whole[0])
-            snprintf(allowed, sizeof allowed, "; allowed: %s", whole);
-        cfg_bind_error(b, n, "%s: must be %s (got %s)%s", path, side, got, allowed);
-        return -1;
-    }
-    *out = r.value;
-    return 0;
+    /* out of range */
+    char side[64], whole[96], got[128], allowed[128] = "";
+    range_text(range, r.value, si, side, sizeof side, whole, sizeof whole);
+    if (r.has_unit)
+        snprintf(got, sizeof got, "%.40s = %.6g%s%s", n->text, r.value, si[0] ? " " : "", si);
+    else
+        snprintf(got, sizeof got, "%.40s", n->text);
+    if (whole[0])
+        snprintf(allowed, sizeof allowed, "; allowed: %s", whole);
+    cfg_bind_error(b, n, "%s: must be %s (got %s)%s", path, side, got, allowed);
+    return -1;
+}
+
+int cfg_get_number(cfg_binder *b, cfg_node *n, vd_dim dim, const cfg_range *range,
+                   const char *path, const char *label, int plain_only, double *out)
+{
+    num_path np = {path, -1, -1};
+    return get_number_at(b, n, dim, range, np, label, plain_only, out);
 }
 
 static int ieq(const char *a, const char *b)
@@ -253,32 +290,31 @@ static int bind_points(cfg_binder *b, const cfg_key *k, cfg_node *n, double *x, 
     for (int i = 0; i < n->n; i++) {
         cfg_node *pt = n->e[i].val;
         pt->bound = 1;
-        char pp[320];
-        snprintf(pp, sizeof pp, "%s[%d]", path, i);
+        num_path px = {path, i, 0}, py = {path, i, 1};
+        char pb[400];
         if (pt->kind != CFG_SEQ || pt->n != 2) {
             char what[128];
             if (pt->kind == CFG_SEQ)
                 snprintf(what, sizeof what, "a list of %d", pt->n);
             else
                 cfg_node_describe(pt, what, sizeof what);
-            cfg_bind_error(b, pt, "%s: expected a point [x, y], found %s", pp, what);
+            num_path pp = {path, i, -1};
+            cfg_bind_error(b, pt, "%s: expected a point [x, y], found %s",
+                           num_path_text(&pp, pb, sizeof pb), what);
             bad = 1;
             continue;
         }
-        char px[340], py[340];
-        snprintf(px, sizeof px, "%s[0]", pp);
-        snprintf(py, sizeof py, "%s[1]", pp);
         pt->e[0].val->bound = pt->e[1].val->bound = 1;
-        int ex = cfg_get_number(b, pt->e[0].val, k->dim, &k->range, px, xl, 0, &x[i]);
-        int ey = cfg_get_number(b, pt->e[1].val, k->ydim, &k->yrange, py, yl, 0, &y[i]);
+        int ex = get_number_at(b, pt->e[0].val, k->dim, &k->range, px, xl, 0, &x[i]);
+        int ey = get_number_at(b, pt->e[1].val, k->ydim, &k->yrange, py, yl, 0, &y[i]);
         if (ex || ey) {
             bad = 1;
             continue;
         }
         if (i > 0 && !bad && !(x[i] > x[i - 1])) {
             cfg_bind_error(b, pt->e[0].val,
-                           "%s: x must be strictly increasing (got %.6g after %.6g)", px, x[i],
-                           x[i - 1]);
+                           "%s: x must be strictly increasing (got %.6g after %.6g)",
+                           num_path_text(&px, pb, sizeof pb), x[i], x[i - 1]);
             bad = 1;
         }
     }
@@ -346,10 +382,9 @@ static void bind_numlist(cfg_binder *b, const cfg_key *k, cfg_node *n, void *bas
     double v[64];
     int bad = 0;
     for (int i = 0; i < n->n; i++) {
-        char pp[320];
-        snprintf(pp, sizeof pp, "%s[%d]", path, i);
+        num_path pp = {path, i, -1};
         n->e[i].val->bound = 1;
-        if (cfg_get_number(b, n->e[i].val, k->dim, &k->range, pp, k->name, 0, &v[i]) != 0)
+        if (get_number_at(b, n->e[i].val, k->dim, &k->range, pp, k->name, 0, &v[i]) != 0)
             bad = 1;
     }
     if (bad)
@@ -371,10 +406,9 @@ static void bind_vec3(cfg_binder *b, const cfg_key *k, cfg_node *n, void *base, 
     double v[3];
     int bad = 0;
     for (int i = 0; i < 3; i++) {
-        char pp[320];
-        snprintf(pp, sizeof pp, "%s[%d]", path, i);
+        num_path pp = {path, i, -1};
         n->e[i].val->bound = 1;
-        if (cfg_get_number(b, n->e[i].val, k->dim, &k->range, pp, k->name, 0, &v[i]) != 0)
+        if (get_number_at(b, n->e[i].val, k->dim, &k->range, pp, k->name, 0, &v[i]) != 0)
             bad = 1;
     }
     if (!bad)

@@ -307,13 +307,14 @@ cfg_ures cfg_units_parse(const char *text, vd_dim dim, cfg_uparse *r)
         }
     }
     size_t nlen = (size_t)(q - s);
-    char *num = malloc(nlen + 1);
+    char small[64], *num = nlen < sizeof small ? small : malloc(nlen + 1);
     if (!num)
         return CFG_U_NOTNUM;
     memcpy(num, s, nlen);
     num[nlen] = '\0';
     double v = strtod(num, NULL);
-    free(num);
+    if (num != small)
+        free(num);
     if (!isfinite(v))
         return CFG_U_NONFINITE;
     /* unit */
@@ -324,8 +325,9 @@ cfg_ures cfg_units_parse(const char *text, vd_dim dim, cfg_uparse *r)
     double factor = 1.0;
     if (ulen > 0) {
         r->has_unit = 1;
-        snprintf(r->unit, sizeof r->unit, "%.*s",
-                 (int)(ulen < sizeof r->unit ? ulen : sizeof r->unit - 1), u);
+        size_t ucut = ulen < sizeof r->unit ? ulen : sizeof r->unit - 1;
+        memcpy(r->unit, u, ucut);
+        r->unit[ucut] = '\0';
         char canon[64];
         if (canon_unit(u, ulen, canon, sizeof canon) != 0)
             return CFG_U_UNKNOWN_UNIT;
