@@ -81,11 +81,12 @@ static int held_by_another(int e)
     return e == EAGAIN || e == EACCES || e == EWOULDBLOCK;
 }
 
-static int same_file(int fd, const char *path)
+/* fd is the file at path (its status into *a) */
+static int same_file(int fd, const char *path, struct stat *a)
 {
-    struct stat a, b;
-    return fstat(fd, &a) == 0 && lstat(path, &b) == 0 && a.st_dev == b.st_dev &&
-           a.st_ino == b.st_ino;
+    struct stat b;
+    return fstat(fd, a) == 0 && lstat(path, &b) == 0 && a->st_dev == b.st_dev &&
+           a->st_ino == b.st_ino;
 }
 
 /* ---- the writer ---------------------------------------------------------------- */
@@ -103,16 +104,17 @@ void vd_tmp_hold(vd_tmp_lock *h, const char *path)
         if (fd < 0)
             return;
         int locked = lock_file(fd, F_WRLCK, 1) == 0;
-        if (!locked || same_file(fd, h->path)) {
+        struct stat sb;
+        if (locked ? same_file(fd, h->path, &sb) : fstat(fd, &sb) == 0) {
             /* unlocked only where there are no locks: io writes it as before */
-            struct stat sb;
-            if (fstat(fd, &sb) != 0) {
-                close(fd);
-                return;
-            }
             h->fd = fd;
             h->dev = sb.st_dev;
             h->ino = sb.st_ino;
+            h->size = locked ? (long long)sb.st_size : -1; /* unlocked: unknown */
+            return;
+        }
+        if (!locked) {
+            close(fd);
             return;
         }
         close(fd);
@@ -138,7 +140,7 @@ vd_status vd_tmp_write_unsynced(const char *path, const void *data, size_t n, vd
         return vd_write_file_atomic(path, data, n, err);
     const char *what = "write";
     int e = 0;
-    if (ftruncate(h.fd, 0) != 0 || vd_write_all(h.fd, data, n) != 0)
+    if ((h.size != 0 && ftruncate(h.fd, 0) != 0) || vd_write_all(h.fd, data, n) != 0)
         e = errno;
     else if ((what = "rename", rename(h.path, path) != 0))
         e = errno;
@@ -201,7 +203,8 @@ static int reap_tmp(const char *path, const char *name)
         return 0;
     }
     /* locked by us now: nobody writes it; remove it if the name is still it */
-    if (same_file(fd, path))
+    struct stat sb;
+    if (same_file(fd, path, &sb))
         unlink(path);
     close(fd);
     return 0;

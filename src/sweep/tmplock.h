@@ -14,6 +14,7 @@ typedef struct vd_tmp_lock {
     int fd; /* -1: nothing held */
     dev_t dev;
     ino_t ino;
+    long long size; /* its size when locked (0: nothing to truncate); -1 unknown */
     char path[4400];
 } vd_tmp_lock;
 
