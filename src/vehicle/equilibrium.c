@@ -67,6 +67,7 @@ typedef struct eq_problem {
      * residual is a function of the unknowns alone, and updated after each
      * step (a fixed point: at the solution they are the solution's own). */
     vd_vehicle_out out0;
+    vd_mass_cache mc; /* the mass matrix's factors at the last residual's travels */
 } eq_problem;
 
 /* Trial state from the unknowns: the pose into s (rolling: also the spins,
@@ -173,9 +174,13 @@ static int eq_residual(eq_problem *e, const double *q, double *r)
     vd_wheels_stage(p, g, s, &c, out);
     vd_suspension_stage(p, g, s, &c);
     vd_aero_stage(&p->aero, g, s, &c);
-    vd_mass_cache mc;
-    mc.valid = 0;
-    if (vd_bodies_accel(p, g, &mc, s, e->in, &c, out) != 0)
+    /* the mass matrix is a function of the travels alone: the factors of
+     * the last residual serve where they are the same to the bit (the
+     * columns of the Jacobian that move no carrier) */
+    for (int i = 0; i < VD_NWHEEL; i++)
+        if (s->w[i].zeta != e->mc.zeta[i])
+            e->mc.valid = 0;
+    if (vd_bodies_accel(p, g, &e->mc, s, e->in, &c, out) != 0)
         return -1;
     eq_equations(e, q, &c, r);
     out->speed = hypot(s->vel[0], s->vel[1]);
@@ -398,6 +403,7 @@ double vd_model_equilibrium(vd_model *m, const vd_vehicle_inputs *in)
     }
     eq_problem e;
     e.m = m;
+    e.mc.valid = 0;
     e.in = in;
     double v0 = m->s.vel[0];
     int held = v0 == 0.0 && in->brake_pedal > 0.0;
