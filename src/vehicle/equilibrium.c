@@ -295,7 +295,7 @@ static int eq_newton_step(eq_problem *e, double J[EQ_NQ_MAX][EQ_NQ_MAX], const i
 static double eq_solve(eq_problem *e, double *q)
 {
     double r[EQ_NQ_MAX], nr, J[EQ_NQ_MAX][EQ_NQ_MAX];
-    int piv[EQ_NQ_MAX], fresh = 0;
+    int piv[EQ_NQ_MAX], fresh = 0; /* J: 0 none, 1 taken at q, 2 kept from before */
     e->out0 = e->m->out;
     if (eq_residual(e, q, r) != 0)
         return INFINITY;
