@@ -177,7 +177,7 @@ static int eq_residual(eq_problem *e, const double *q, double *r)
     /* the mass matrix is a function of the travels alone: the factors of
      * the last residual serve where they are the same to the bit (the
      * columns of the Jacobian that move no carrier) */
-    for (int i = 0; i < VD_NWHEEL; i++)
+    for (int i = 0; i < VD_NWHEEL && e->mc.valid; i++)
         if (s->w[i].zeta != e->mc.zeta[i])
             e->mc.valid = 0;
     if (vd_bodies_accel(p, g, &e->mc, s, e->in, &c, out) != 0)
