@@ -19,6 +19,13 @@ static inline double vd_clamp(double x, double lo, double hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
+/* x half an interval on, on the line through x_prev and x one interval
+ * apart: the midpoint step's extrapolations by half a step */
+static inline double vd_half_ahead(double x_prev, double x)
+{
+    return x + 0.5 * (x - x_prev);
+}
+
 /* A law run every step as an approximation of a continuous one (the
  * maneuvers' speed control, the PI ABS): the model's step applies the mean
  * of its inputs over the step, the law's value at the midpoint, its output
@@ -27,7 +34,7 @@ static inline double vd_clamp(double x, double lo, double hi)
  * is; then set). */
 static inline double vd_mid_output(double u, double *u_prev, int *have)
 {
-    double m = *have ? u + 0.5 * (u - *u_prev) : u;
+    double m = *have ? vd_half_ahead(*u_prev, u) : u;
     *u_prev = u;
     *have = 1;
     return m;

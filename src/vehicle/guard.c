@@ -140,13 +140,14 @@ int vd_model_stage_outputs(int k)
     return n;
 }
 
-/* The variable's copy for wheel i (i = 0 for a scalar). */
 /* v's value for wheel i (i = 0 for a scalar) in the struct at base */
 static double *field_at(const void *base, const svar *v, int i)
 {
     return (double *)(void *)((const char *)base + v->off + (size_t)i * v->stride);
 }
 
+/* The variable's copy for wheel i (i = 0 for a scalar) in the model's
+ * state, the step's context, the outputs or the inputs. */
 static double *var_at(const svar *v, int i, const vd_model *m, const vd_vehicle_inputs *in,
                       const vd_step_ctx *c)
 {

@@ -244,8 +244,10 @@ void vd_powertrain_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_
 /* wheels.c: the tire forces and the wheel spin + deflection solve. */
 void vd_wheels_stage(const vd_vehicle_params *p, const vd_model_geom *g, vd_vehicle_state *s,
                      vd_step_ctx *c, vd_vehicle_out *out);
-/* x(t + h) from x(t) and x(t + h/2): the midpoint step's extrapolation of
- * an advanced state to the step's end (model.c, wheels.c) */
+/* x one interval on, on the line through x0 and xm one interval apart:
+ * x(t + h) from x(t) and x(t + h/2), the midpoint step's extrapolation of
+ * an advanced state to the step's end (model.c, wheels.c); also F(t + h/2)
+ * from F(t - h/2) and F(t) (model.c, forces_at_mid) */
 static inline double vd_at_end(double x0, double xm)
 {
     return 2.0 * xm - x0;

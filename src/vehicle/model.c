@@ -271,8 +271,8 @@ static void forces_at_mid(const vd_model *m, vd_vehicle_out *out)
     if (!m->have_mid)
         return;
     for (int i = 0; i < VD_NWHEEL; i++) {
-        out->w[i].fy = 2.0 * out->w[i].fy - m->out_mid.w[i].fy;
-        out->w[i].mz = 2.0 * out->w[i].mz - m->out_mid.w[i].mz;
+        out->w[i].fy = vd_at_end(m->out_mid.w[i].fy, out->w[i].fy);
+        out->w[i].mz = vd_at_end(m->out_mid.w[i].mz, out->w[i].mz);
     }
 }
 
@@ -301,7 +301,7 @@ static inline void out_at_end(double *x, double *x_mid, int have)
 {
     double m = *x;
     if (have)
-        *x = m + 0.5 * (m - *x_mid);
+        *x = vd_half_ahead(*x_mid, m);
     *x_mid = m;
 }
 

@@ -79,8 +79,8 @@ TEST(model_nan_guard_names_the_state)
  * it never turns it backwards. With the tires' tangential forces off
  * (sw.no_tire_forces: every wheel takes the unloaded wheel's solve, where
  * no holding torque is reported) and the gearbox in neutral, the brake
- * alone acts on the spins from 20 m/s: each wheel's spin must fall monotonically to exactly 0 within
- * the run and stay there. The midpoint step extrapolates a spin to the
+ * alone acts on the spins from 20 m/s: each wheel's spin must fall
+ * monotonically to exactly 0 within the run and stay there. The midpoint step extrapolates a spin to the
  * step's end, 2 w(mid) - w(start); a wheel held at the midpoint must not
  * come out at -w(start). */
 TEST(model_brake_never_reverses_a_wheel)
