@@ -113,11 +113,9 @@ void vd_tmp_hold(vd_tmp_lock *h, const char *path)
             h->size = locked ? (long long)sb.st_size : -1; /* unlocked: unknown */
             return;
         }
-        if (!locked) {
-            close(fd);
-            return;
-        }
         close(fd);
+        if (!locked)
+            return; /* unlocked and no status: io's own write */
     }
 }
 
