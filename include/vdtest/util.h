@@ -40,6 +40,13 @@ static inline double vd_mid_output(double u, double *u_prev, int *have)
     return m;
 }
 
+/* vd_mid_output of a command on [0, 1] (a throttle, a valve share): u
+ * clamped before, the extrapolated midpoint value after */
+static inline double vd_mid_command(double u, double *u_prev, int *have)
+{
+    return vd_clamp(vd_mid_output(vd_clamp(u, 0.0, 1.0), u_prev, have), 0.0, 1.0);
+}
+
 /* ---- strings ---------------------------------------------------------------- */
 /* Copy src into dst[n] (n > 0), always terminated, truncating. */
 void vd_copy_trunc(char *dst, size_t n, const char *src);

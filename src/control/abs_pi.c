@@ -68,7 +68,7 @@ static double pi_share(abs_pi *a, int i, double slip)
         a->integ[i] = 1.0 / a->ki;
     double u = a->kp * e + a->ki * a->integ[i];
     /* a continuous PI run every step: its value at the step's midpoint */
-    return vd_clamp(vd_mid_output(vd_clamp(u, 0.0, 1.0), &a->u_prev[i], &a->have[i]), 0.0, 1.0);
+    return vd_mid_command(u, &a->u_prev[i], &a->have[i]);
 }
 
 /* Select-low on the rear axle, the yaw-moment build-up cap on the front. */

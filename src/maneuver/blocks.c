@@ -47,7 +47,7 @@ double vd_speed_control(const vd_model *m, vd_speed_hold *h, double v_set, doubl
     double u = ff + kp * e + ki * h->i;
     if ((u < 1.0 || e < 0) && (u > 0.0 || e > 0))
         h->i += e * dt; /* conditional integration: no wind-up */
-    return vd_clamp(vd_mid_output(vd_clamp(u, 0.0, 1.0), &h->u_prev, &h->have), 0.0, 1.0);
+    return vd_mid_command(u, &h->u_prev, &h->have);
 }
 
 double vd_curvature_control(const vd_model *m, vd_curv_hold *h, double radius, double dt)
