@@ -48,11 +48,12 @@
  * not move the solution: for the linearly implicit solves a state is a
  * fixed point of the step exactly when its rates vanish. */
 #define EQ_H 1e-6
-#define EQ_DQ 1e-7        /* finite-difference step, relative to max(1, |q|) [m, rad, rad/s] */
-#define EQ_TOL 1e-7       /* converged: max |rate| [m/s^2, rad/s^2, m/s] */
-#define EQ_ITER 40        /* Newton iterations at most */
-#define EQ_NQ_MAX 16      /* unknowns at most */
-#define EQ_CHORD_GAIN 0.1 /* a kept Jacobian serves while each step cuts the residual 10x */
+#define EQ_DQ 1e-7          /* finite-difference step, relative to max(1, |q|) [m, rad, rad/s] */
+#define EQ_TOL 1e-7         /* converged: max |rate| [m/s^2, rad/s^2, m/s] */
+#define EQ_ITER 40          /* Newton iterations at most */
+#define EQ_NQ_MAX 16        /* unknowns at most */
+#define EQ_CHORD_GAIN 0.1   /* a kept Jacobian serves while each step cuts the residual 10x */
+#define EQ_BROYDEN_GAIN 0.9 /* below 10x, Broyden's update while a step gains 10 % */
 
 typedef struct eq_problem {
     vd_model *m;
@@ -243,10 +244,10 @@ static void eq_lu_solve(double A[EQ_NQ_MAX][EQ_NQ_MAX], const int *piv, double *
     }
 }
 
-/* The Jacobian of the residual at q (residual r) by forward differences,
- * factorised. Nonzero when a trial state fails or it is singular. */
+/* The Jacobian of the residual at q (residual r) by forward differences.
+ * Nonzero when a trial state fails. */
 static int eq_jacobian(eq_problem *e, const double *q, const double *r,
-                       double J[EQ_NQ_MAX][EQ_NQ_MAX], int *piv)
+                       double J[EQ_NQ_MAX][EQ_NQ_MAX])
 {
     int n = e->nq;
     double qt[EQ_NQ_MAX], rt[EQ_NQ_MAX];
@@ -259,7 +260,7 @@ static int eq_jacobian(eq_problem *e, const double *q, const double *r,
         for (int i = 0; i < n; i++)
             J[i][j] = (rt[i] - r[i]) / d;
     }
-    return eq_lu_factor(J, piv, n);
+    return 0;
 }
 
 /* One damped step q - J^-1 r from q (residual r, norm *nr) with the
@@ -288,36 +289,83 @@ static int eq_newton_step(eq_problem *e, double J[EQ_NQ_MAX][EQ_NQ_MAX], const i
     return -1;
 }
 
+/* Broyden's rank-one update of J (unfactored, n x n) for the step dq that
+ * moved the residual by dr: J + (dr - J dq) dq^T / (dq^T dq). */
+static void eq_broyden(double J[EQ_NQ_MAX][EQ_NQ_MAX], const double *dq, const double *dr, int n)
+{
+    double qq = 0.0;
+    for (int k = 0; k < n; k++)
+        qq += dq[k] * dq[k];
+    if (!(qq > 0.0))
+        return;
+    for (int i = 0; i < n; i++) {
+        double u = dr[i];
+        for (int k = 0; k < n; k++)
+            u -= J[i][k] * dq[k];
+        u /= qq;
+        for (int k = 0; k < n; k++)
+            J[i][k] += u * dq[k];
+    }
+}
+
 /* Newton from q until converged or stuck; the best state is left in m->s.
  * The Jacobian is kept while it serves (a chord iteration: each step then
- * costs one residual, not nq + 1), and taken again where a step with it
- * gains less than EQ_CHORD_GAIN or fails. */
+ * costs one residual, not nq + 1); where a step with it gains less than
+ * EQ_CHORD_GAIN it is corrected by Broyden's update for that step (no
+ * residual: the step itself measured how the residual moves along it), and
+ * taken again by differences where a step gains less than EQ_BROYDEN_GAIN
+ * or fails. */
 static double eq_solve(eq_problem *e, double *q)
 {
-    double r[EQ_NQ_MAX], nr, J[EQ_NQ_MAX][EQ_NQ_MAX];
-    int piv[EQ_NQ_MAX], fresh = 0; /* J: 0 none, 1 taken at q, 2 kept from before */
+    double r[EQ_NQ_MAX], nr, J[EQ_NQ_MAX][EQ_NQ_MAX], Jd[EQ_NQ_MAX][EQ_NQ_MAX];
+    double q0[EQ_NQ_MAX], r0[EQ_NQ_MAX];
+    int n = e->nq, piv[EQ_NQ_MAX];
+    int fresh = 0; /* J: 0 none, 1 taken at q, 2 kept from before, 3 updated */
     e->out0 = e->m->out;
     if (eq_residual(e, q, r) != 0)
         return INFINITY;
-    nr = eq_norm(r, e->nq);
+    nr = eq_norm(r, n);
     for (int it = 0; it < EQ_ITER && nr > EQ_TOL; it++) {
         if (!fresh) {
-            if (eq_jacobian(e, q, r, J, piv) != 0)
+            if (eq_jacobian(e, q, r, Jd) != 0)
                 break;
             fresh = 1;
         }
+        if (fresh != 2) { /* factors of a new or updated Jd */
+            memcpy(J, Jd, sizeof J);
+            if (eq_lu_factor(J, piv, n) != 0) {
+                if (fresh == 1)
+                    break;
+                fresh = 0;
+                continue;
+            }
+        }
         double before = nr;
+        memcpy(q0, q, sizeof q0);
+        memcpy(r0, r, sizeof r0);
         if (eq_newton_step(e, J, piv, q, r, &nr) != 0) {
             if (fresh == 1)
                 break; /* a new Jacobian does not help either */
             fresh = 0; /* try again with a new one */
             continue;
         }
-        fresh = nr < EQ_CHORD_GAIN * before ? 2 : 0;
         e->out0 = e->m->out; /* the forces of the accepted point */
         if (eq_residual(e, q, r) != 0)
             return INFINITY;
-        nr = eq_norm(r, e->nq);
+        nr = eq_norm(r, n);
+        if (nr < EQ_CHORD_GAIN * before) {
+            fresh = 2;
+        } else if (nr < EQ_BROYDEN_GAIN * before) {
+            double dq[EQ_NQ_MAX], dr[EQ_NQ_MAX];
+            for (int k = 0; k < n; k++) {
+                dq[k] = q[k] - q0[k];
+                dr[k] = r[k] - r0[k];
+            }
+            eq_broyden(Jd, dq, dr, n);
+            fresh = 3;
+        } else {
+            fresh = 0;
+        }
     }
     eq_residual(e, q, r); /* m->s and m->out at the best point */
     return nr;
