@@ -99,6 +99,13 @@ struct cfg_node {
     int bound;     /* reached by the binder */
     char *text;    /* scalar text, NUL-terminated (may contain NULs: len) */
     size_t len;
+    /* The number the binder last read from this scalar's text: num_value
+     * (SI) for the dimension num_dim - 1 (0: none yet), num_unit when the
+     * text has a unit. A scalar's text never changes once it is made, so a
+     * tree kept across loads (vd_config_load_cached) parses each of its
+     * numbers once. */
+    int num_dim, num_unit;
+    double num_value;
     cfg_entry *e; /* map entries or sequence items */
     int n, cap;
 };

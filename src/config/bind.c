@@ -146,7 +146,16 @@ static int get_number_at(cfg_binder *b, cfg_node *n, vd_dim dim, const cfg_range
         return -1;
     }
     cfg_uparse r;
-    cfg_ures res = cfg_units_parse(n->text, dim, &r);
+    cfg_ures res;
+    if (n->num_dim == (int)dim + 1 && !(plain_only && n->num_unit)) {
+        res = CFG_U_OK; /* read before (the unit text only matters for the error below) */
+        r.value = n->num_value;
+        r.has_unit = n->num_unit;
+    } else if ((res = cfg_units_parse(n->text, dim, &r)) == CFG_U_OK) {
+        n->num_dim = (int)dim + 1;
+        n->num_unit = r.has_unit;
+        n->num_value = r.value;
+    }
     if (res == CFG_U_OK && plain_only && r.has_unit) {
         cfg_bind_error(b, n,
                        "%s: expected a plain number without a unit, found '%s' (the "
