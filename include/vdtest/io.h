@@ -25,6 +25,16 @@ int vd_fmt_double(char *buf, double v);
  * values fall back to vd_fmt_double. buf needs 32 bytes. */
 int vd_fmt_fixed(char *buf, double v, int decimals);
 
+/* v as the shortest of "%.15g", "%.16g", "%.17g" (C locale) that reads
+ * back to v by strtod: the text summary.json, results.csv and the
+ * parameter echo write, byte for byte what trying the three in turn with
+ * snprintf and strtod gives, with one printf of the digits instead of up to
+ * three and the reading back done exactly without strtod where it can be.
+ * NUL-terminated; returns the length; buf needs VD_FMT_SHORTEST_MAX bytes.
+ * Non-finite values as "%.15g" writes them ("inf", "nan"). */
+#define VD_FMT_SHORTEST_MAX 32
+int vd_fmt_shortest(char *buf, double v);
+
 typedef struct vd_trace vd_trace;
 
 /* Open a trace. Line 1: signal names, line 2: units, then one row per call

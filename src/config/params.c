@@ -29,15 +29,6 @@ typedef struct walk {
 } walk;
 
 /* ---- values as text ------------------------------------------------------------ */
-/* The shortest of %.15g..%.17g that reads back to v. */
-static void fmt_g(char *buf, size_t n, double v)
-{
-    for (int prec = 15; prec <= 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, v);
-        if (strtod(buf, NULL) == v)
-            return;
-    }
-}
 
 /* Append "a, b, c" of v[0..cnt) (stride doubles apart) to buf. */
 static void fmt_list(char *buf, size_t n, const double *v, int cnt)
@@ -46,7 +37,7 @@ static void fmt_list(char *buf, size_t n, const double *v, int cnt)
     snprintf(buf + l, n - l, "[");
     for (int i = 0; i < cnt; i++) {
         char g[40];
-        fmt_g(g, sizeof g, v[i]);
+        vd_fmt_shortest(g, v[i]);
         l = strlen(buf);
         snprintf(buf + l, n - l, "%s%s", i ? ", " : "", g);
     }
@@ -74,10 +65,10 @@ static void fmt_points(char *buf, size_t n, int np, const double *px, const doub
         }
         vd_sha256_hex(d.p ? d.p : "", d.len, hex);
         vd_buf_free(&d);
-        fmt_g(a, sizeof a, px[0]);
-        fmt_g(b, sizeof b, py[0]);
-        fmt_g(x, sizeof x, px[np - 1]);
-        fmt_g(y, sizeof y, py[np - 1]);
+        vd_fmt_shortest(a, px[0]);
+        vd_fmt_shortest(b, py[0]);
+        vd_fmt_shortest(x, px[np - 1]);
+        vd_fmt_shortest(y, py[np - 1]);
         snprintf(buf, n, "%d points from [%s, %s] to [%s, %s], sha256 %.16s", np, a, b, x, y,
                  hex);
         return;
@@ -85,8 +76,8 @@ static void fmt_points(char *buf, size_t n, int np, const double *px, const doub
     size_t l = 0;
     snprintf(buf, n, "[");
     for (int i = 0; i < np; i++) {
-        fmt_g(x, sizeof x, px[i]);
-        fmt_g(y, sizeof y, py[i]);
+        vd_fmt_shortest(x, px[i]);
+        vd_fmt_shortest(y, py[i]);
         l = strlen(buf);
         snprintf(buf + l, n - l, "%s[%s, %s]", i ? ", " : "", x, y);
     }
@@ -216,7 +207,7 @@ static void emit(walk *w, const char *path, const char *value, const char *unit,
 static void emit_num(walk *w, const char *path, double v, const char *unit, const cfg_node *n)
 {
     char g[40];
-    fmt_g(g, sizeof g, v);
+    vd_fmt_shortest(g, v);
     /* inf (a time that never comes: neutral_from) is no JSON number: text */
     emit(w, path, g, unit, n, isfinite(v));
 }

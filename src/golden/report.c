@@ -454,12 +454,8 @@ static void js_num(vd_buf *b, double v)
         vd_buf_puts(b, "null");
         return;
     }
-    char t[40];
-    for (int p = 15; p <= 17; p++) {
-        snprintf(t, sizeof t, "%.*g", p, v);
-        if (strtod(t, NULL) == v)
-            break;
-    }
+    char t[VD_FMT_SHORTEST_MAX];
+    vd_fmt_shortest(t, v);
     vd_buf_puts(b, t);
 }
 

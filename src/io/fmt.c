@@ -11,9 +11,15 @@
  * units of the last kept digit) and round. Only when the discarded fraction
  * lies within 1e-6 of one half is the rounding decided exactly, with a small
  * fixed-size big-integer comparison (about one value in 10^6 of random data,
- * and every exact tie such as 1234567.5). */
+ * and every exact tie such as 1234567.5).
+ *
+ * vd_fmt_shortest (at the end): the shortest of %.15g..%.17g that reads
+ * back, from one printf of 20 digits. */
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "vdtest/io.h"
@@ -399,4 +405,99 @@ int vd_fmt_fixed(char *buf, double v, int decimals)
     if (!(fabs(sv) < VD_FMT_SCALED_MAX))
         return vd_fmt_double(buf, v);
     return vd_fmt_fixed_scaled(buf, sv, decimals);
+}
+
+/* ---- the shortest of %.15g, %.16g, %.17g that reads back ----------------- */
+/* Does dig[0..p) x 10^(x - p + 1) (negated if neg) read back as v? Where
+ * the digits are an integer up to 2^53 and the power of ten at most 10^22,
+ * both are exact doubles and one correctly rounded multiplication or
+ * division gives what a correctly rounded strtod gives (Clinger's fast
+ * path); otherwise strtod of the text, as the C locale writes it. */
+static int reads_back(const char *dig, int p, int x, int neg, double v)
+{
+    uint64_t m = 0;
+    for (int i = 0; i < p; i++)
+        m = 10 * m + (uint64_t)(dig[i] - '0');
+    int e = x - p + 1;
+    double r;
+#if FLT_EVAL_METHOD == 0
+    if (m <= (UINT64_C(1) << 53) && e >= -22 && e <= 22) {
+        r = e >= 0 ? (double)m * pow10_pos[e] : (double)m / pow10_pos[-e];
+        return (neg ? -r : r) == v;
+    }
+#endif
+    char t[48];
+    *put_exponent(t, dig, p, x) = '\0';
+    r = strtod(t, NULL);
+    return (neg ? -r : r) == v;
+}
+
+/* The 20 correctly rounded digits d20 of a value rounded to p (< 20) digits
+ * into out[0..p); *x grows on a carry (9.99... -> 1.00... e+1). -1 where
+ * d20 lies exactly half-way at p: the exact value may be either side of
+ * the half (d20 is rounded itself), and only printf can tell. Elsewhere
+ * the rounding of d20 is the exact value's: its digits beyond d20 move it
+ * by less than half a unit of the 20th digit. */
+static int round_digits(const char *d20, int p, char *out, int *x)
+{
+    int up = d20[p] > '5';
+    if (d20[p] == '5') {
+        int i = p + 1;
+        while (i < 20 && d20[i] == '0')
+            i++;
+        if (i == 20)
+            return -1;
+        up = 1;
+    }
+    memcpy(out, d20, (size_t)p);
+    if (up) {
+        int i = p - 1;
+        while (i >= 0 && out[i] == '9')
+            out[i--] = '0';
+        if (i < 0) {
+            out[0] = '1';
+            ++*x;
+        } else {
+            out[i]++;
+        }
+    }
+    return 0;
+}
+
+/* The digits and exponent of printf's "%.{n-1}e" of a >= 0: n digits into
+ * dig, the exponent returned (the C locale's point or another one byte). */
+static int e_digits(double a, int n, char *dig)
+{
+    char t[48];
+    snprintf(t, sizeof t, "%.*e", n - 1, a);
+    dig[0] = t[0];
+    memcpy(dig + 1, t + 2, (size_t)(n - 1));
+    return atoi(t + n + 2);
+}
+
+int vd_fmt_shortest(char *buf, double v)
+{
+    if (!isfinite(v) || v == 0.0) /* "inf", "nan", "0", "-0": the same at every precision */
+        return snprintf(buf, VD_FMT_SHORTEST_MAX, "%.15g", v);
+    double a = fabs(v);
+    int neg = signbit(v) != 0;
+    char d20[20], dig[17];
+    int x20 = e_digits(a, 20, d20);
+    for (int p = 15; p <= 17; p++) {
+        int x = x20;
+        if (round_digits(d20, p, dig, &x) != 0)
+            x = e_digits(a, p, dig);
+        if (p < 17 && !reads_back(dig, p, x, neg, v))
+            continue; /* 17 digits always read back */
+        int n = p;    /* %g: trailing zeros dropped, plain for -4 <= x < p */
+        while (n > 1 && dig[n - 1] == '0')
+            n--;
+        char *o = buf;
+        if (neg)
+            *o++ = '-';
+        o = x >= -4 && x < p ? put_plain(o, dig, n, x) : put_exponent(o, dig, n, x);
+        *o = '\0';
+        return (int)(o - buf);
+    }
+    return 0; /* not reached: p = 17 returns */
 }

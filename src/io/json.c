@@ -177,17 +177,8 @@ void vd_json_number(vd_json *j, const char *key, double value)
         puts_(j, "null");
         return;
     }
-    /* shortest of %.15g..%.17g that reads back to the same double */
-    char b[40];
-    for (int prec = 15; prec <= 17; prec++) {
-        snprintf(b, sizeof b, "%.*g", prec, value);
-        if (strtod(b, NULL) == value)
-            break;
-    }
-    /* a non-C LC_NUMERIC could have written a decimal comma */
-    for (char *c = b; *c; c++)
-        if (*c == ',')
-            *c = '.';
+    char b[VD_FMT_SHORTEST_MAX]; /* shortest of %.15g..%.17g that reads back */
+    vd_fmt_shortest(b, value);
     puts_(j, b);
 }
 

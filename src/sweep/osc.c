@@ -928,19 +928,6 @@ static int draw(oload *L, const odist *d, vd_sweep_rng *g, double *v, const char
     return 0;
 }
 
-/* The shortest of %.15g..%.17g that reads back to v. */
-static void shortest(char *buf, size_t n, double v)
-{
-    for (int prec = 15; prec <= 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, v);
-        if (strtod(buf, NULL) == v)
-            break;
-    }
-    for (char *c = buf; *c; c++)
-        if (*c == ',')
-            *c = '.';
-}
-
 /* Every run's values, in id order, every parameter in document order. */
 static int generate(oload *L)
 {
@@ -956,7 +943,7 @@ static int generate(oload *L)
             if (draw(L, &L->dist[p], &g, &v, &text) != 0)
                 return -1;
             if (!text) {
-                shortest(buf, sizeof buf, v);
+                vd_fmt_shortest(buf, v);
                 text = buf;
             }
             if (add_value(L, &o->params[p], &caps[p], text) != 0)

@@ -691,16 +691,8 @@ static void tnumber(vd_buf *b, double v)
 {
     if (!isfinite(v))
         return; /* null: empty */
-    char s[40];
-    for (int prec = 15; prec <= 17; prec++) {
-        snprintf(s, sizeof s, "%.*g", prec, v);
-        if (strtod(s, NULL) == v)
-            break;
-    }
-    for (char *c = s; *c; c++)
-        if (*c == ',')
-            *c = '.';
-    vd_buf_put(b, s, strlen(s));
+    char s[VD_FMT_SHORTEST_MAX];
+    vd_buf_put(b, s, (size_t)vd_fmt_shortest(s, v));
 }
 
 static char *tdone(vd_buf *b, size_t *len)
