@@ -248,6 +248,26 @@ static int parse_string(jp *j, char **out, size_t *outlen)
 {
     const char *open = j->p;
     j->p++;
+    /* plain ASCII without escapes up to the closing quote (the keys and
+     * most values): copied at its length; anything else string_body's way */
+    const char *q = j->p;
+    while (q < j->end && *q != '"' && *q != '\\' && (unsigned char)*q >= 0x20 &&
+           (unsigned char)*q < 0x80)
+        q++;
+    if (q < j->end && *q == '"') {
+        size_t n = (size_t)(q - j->p);
+        char *s = malloc(n + 1);
+        if (!s) {
+            j->st = vd_error_set(j->err, VD_ERR_INTERNAL, j->file, 0, 0, "out of memory");
+            return -1;
+        }
+        memcpy(s, j->p, n);
+        s[n] = '\0';
+        j->p = q + 1;
+        *out = s;
+        *outlen = n;
+        return 0;
+    }
     vd_buf b = {0};
     if (string_body(j, open, &b) != 0) {
         vd_buf_free(&b);

@@ -151,14 +151,21 @@ cfg_entry *cfg_map_find(const cfg_node *map, const char *key)
     if (!map || map->kind != CFG_MAP)
         return NULL;
     size_t len = strlen(key);
-    for (int i = 0; i < map->n; i++)
-        if (!map->e[i].dup && text_eq(map->e[i].key, key, len))
-            return &map->e[i];
+    for (int i = 0; i < map->n; i++) {
+        const cfg_node *k = map->e[i].key;
+        if (!map->e[i].dup && k && k->kind == CFG_SCALAR && k->len == len &&
+            (len == 0 || k->text[0] == key[0]) && memcmp(k->text, key, len) == 0)
+            return &map->e[i]; /* text_eq, the first byte before the call */
+    }
     return NULL;
 }
 
 int cfg_scalar_is(const cfg_node *n, const char *s)
 {
+    /* the first byte before the length: most names a key is tried against
+     * (the binder's schema tables) differ there */
+    if (n && n->kind == CFG_SCALAR && n->len > 0 && n->text[0] != s[0])
+        return 0;
     return text_eq(n, s, strlen(s));
 }
 
