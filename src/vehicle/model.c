@@ -328,7 +328,8 @@ static void outputs_at_end(vd_model *m, vd_vehicle_out *out)
          * extrapolated past the +-1 of a wheel that stops or spins */
         double sm = w->slip;
         out_at_end(&w->slip, &wm->slip, have && !held);
-        w->slip = vd_clamp(w->slip, fmin(-1.0, sm), fmax(1.0, sm));
+        /* fmin(-1, sm), fmax(1, sm) without the library calls (NaN: -1, 1) */
+        w->slip = vd_clamp(w->slip, sm < -1.0 ? sm : -1.0, sm > 1.0 ? sm : 1.0);
         out_at_end(&w->vx, &wm->vx, have);
         out_at_end(&w->vy, &wm->vy, have);
         out_at_end(&w->steer_tan, &wm->steer_tan, have);
