@@ -202,6 +202,16 @@ static int parse_escape(jp *j, const char *open, vd_buf *b)
 
 /* The characters of the string opened at open up to its closing quote
  * (consumed), decoded into b: plain runs, UTF-8, escapes. */
+/* The end of the run from p of bytes a string holds as they are (printable
+ * ASCII but the quote and the backslash). */
+static const char *plain_run(const char *p, const char *end)
+{
+    while (p < end && *p != '"' && *p != '\\' && (unsigned char)*p >= 0x20 &&
+           (unsigned char)*p < 0x80)
+        p++;
+    return p;
+}
+
 static int string_body(jp *j, const char *open, vd_buf *b)
 {
     for (;;) {
@@ -210,9 +220,7 @@ static int string_body(jp *j, const char *open, vd_buf *b)
             return -1;
         }
         const char *run = j->p;
-        while (j->p < j->end && *j->p != '"' && *j->p != '\\' && (unsigned char)*j->p >= 0x20 &&
-               (unsigned char)*j->p < 0x80)
-            j->p++;
+        j->p = plain_run(run, j->end);
         vd_buf_put(b, run, (size_t)(j->p - run));
         if (j->p >= j->end)
             continue;
@@ -250,10 +258,7 @@ static int parse_string(jp *j, char **out, size_t *outlen)
     j->p++;
     /* plain ASCII without escapes up to the closing quote (the keys and
      * most values): copied at its length; anything else string_body's way */
-    const char *q = j->p;
-    while (q < j->end && *q != '"' && *q != '\\' && (unsigned char)*q >= 0x20 &&
-           (unsigned char)*q < 0x80)
-        q++;
+    const char *q = plain_run(j->p, j->end);
     if (q < j->end && *q == '"') {
         size_t n = (size_t)(q - j->p);
         char *s = malloc(n + 1);

@@ -62,7 +62,9 @@ int cfg_node_add(cfg_node *c, cfg_node *key, cfg_node *val)
 
 static int text_eq(const cfg_node *k, const char *s, size_t len)
 {
-    return k && k->kind == CFG_SCALAR && k->len == len && memcmp(k->text, s, len) == 0;
+    /* the first byte before the call: most keys tried against a name differ there */
+    return k && k->kind == CFG_SCALAR && k->len == len && (len == 0 || k->text[0] == s[0]) &&
+           memcmp(k->text, s, len) == 0;
 }
 
 static int same_key(const cfg_node *a, const cfg_node *b)
@@ -151,19 +153,16 @@ cfg_entry *cfg_map_find(const cfg_node *map, const char *key)
     if (!map || map->kind != CFG_MAP)
         return NULL;
     size_t len = strlen(key);
-    for (int i = 0; i < map->n; i++) {
-        const cfg_node *k = map->e[i].key;
-        if (!map->e[i].dup && k && k->kind == CFG_SCALAR && k->len == len &&
-            (len == 0 || k->text[0] == key[0]) && memcmp(k->text, key, len) == 0)
-            return &map->e[i]; /* text_eq, the first byte before the call */
-    }
+    for (int i = 0; i < map->n; i++)
+        if (!map->e[i].dup && text_eq(map->e[i].key, key, len))
+            return &map->e[i];
     return NULL;
 }
 
 int cfg_scalar_is(const cfg_node *n, const char *s)
 {
-    /* the first byte before the length: most names a key is tried against
-     * (the binder's schema tables) differ there */
+    /* the first byte before the length (text_eq compares it again): most
+     * names a key is tried against, the binder's schema tables, differ there */
     if (n && n->kind == CFG_SCALAR && n->len > 0 && n->text[0] != s[0])
         return 0;
     return text_eq(n, s, strlen(s));
